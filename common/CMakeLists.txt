@@ -1,0 +1,32 @@
+# Libraries shared by the services, one folder each. Dependencies point one way:
+# services -> {dds, scenario, models, digest, process} -> math.
+file(GLOB CS_MATH_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/math/*.cpp)
+add_library(cs_math STATIC ${CS_MATH_SRC})
+target_include_directories(cs_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cs_math PUBLIC Eigen3::Eigen)
+
+file(GLOB CS_MODELS_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/models/*.cpp)
+add_library(cs_models STATIC ${CS_MODELS_SRC})
+target_link_libraries(cs_models PUBLIC cs_math SUNDIALS::arkode SUNDIALS::nvecserial)
+
+file(GLOB CS_DIGEST_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/digest/*.cpp)
+add_library(cs_digest STATIC ${CS_DIGEST_SRC})
+target_include_directories(cs_digest PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cs_digest PUBLIC OpenSSL::Crypto)
+
+file(GLOB CS_SCENARIO_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp)
+add_library(cs_scenario STATIC ${CS_SCENARIO_SRC})
+target_link_libraries(cs_scenario PUBLIC cs_models PRIVATE yaml-cpp::yaml-cpp)
+
+file(GLOB CS_SIM_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
+add_library(cs_sim STATIC ${CS_SIM_SRC})
+target_link_libraries(cs_sim PUBLIC cs_scenario cs_models cs_digest)
+
+file(GLOB CS_PROCESS_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/process/*.cpp)
+add_library(cs_process STATIC ${CS_PROCESS_SRC})
+target_include_directories(cs_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cs_process PUBLIC Threads::Threads cs_scenario cs_digest CLI11::CLI11)
+
+file(GLOB CS_DDS_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds/*.cpp)
+add_library(cs_dds STATIC ${CS_DDS_SRC})
+target_link_libraries(cs_dds PUBLIC cs_topics cs_scenario cs_process fastrtps fastcdr)

@@ -1,0 +1,86 @@
+// QoS of the run's topics: reliable everywhere; keep-all for per-step streams; instance limits sized to the run.
+#include "dds/qos_profiles.h"
+
+namespace cs::dds {
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+void no_data_sharing(fdds::DataWriterQos& q) { q.data_sharing().off(); }
+void no_data_sharing(fdds::DataReaderQos& q) { q.data_sharing().off(); }
+
+void size_reader(fdds::DataReaderQos& q, int max_instances, int per_instance) {
+  q.resource_limits().max_instances = max_instances;
+  q.resource_limits().max_samples_per_instance = per_instance;
+  q.resource_limits().max_samples = max_instances * per_instance;
+  q.resource_limits().allocated_samples = std::min(q.resource_limits().max_samples, 64);
+}
+}  // namespace
+
+fdds::DataWriterQos stream_writer_qos() {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(30, 0);
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  q.resource_limits().max_samples = 4096;
+  q.resource_limits().max_instances = 64;
+  q.resource_limits().max_samples_per_instance = 4096;
+  q.resource_limits().allocated_samples = 16;
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  no_data_sharing(q);
+  return q;
+}
+
+fdds::DataReaderQos stream_reader_qos(int max_instances) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  size_reader(q, std::max(max_instances, 1), 4096);
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  no_data_sharing(q);
+  return q;
+}
+
+fdds::DataWriterQos latched_writer_qos(bool keep_all) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(30, 0);
+  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  if (keep_all) {
+    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    q.resource_limits().max_samples = 100000;
+    q.resource_limits().max_instances = 1;
+    q.resource_limits().max_samples_per_instance = 100000;
+  } else {
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 1;
+  }
+  q.resource_limits().allocated_samples = 4;
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+  no_data_sharing(q);
+  return q;
+}
+
+fdds::DataReaderQos latched_reader_qos(bool keep_all, int max_instances) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  if (keep_all) {
+    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    q.resource_limits().max_instances = std::max(max_instances, 1);
+    q.resource_limits().max_samples_per_instance = 100000;
+    q.resource_limits().max_samples = 0;  // unlimited total, bounded per instance
+    q.resource_limits().max_samples = q.resource_limits().max_instances * 100000;
+  } else {
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 1;
+    size_reader(q, std::max(max_instances, 1), 1);
+  }
+  q.resource_limits().allocated_samples = 4;
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+  no_data_sharing(q);
+  return q;
+}
+
+}  // namespace cs::dds

@@ -1,0 +1,17 @@
+// QoS of the run's topics (TOOLCHAIN.md §9: readers keep only 10 keys unless max_instances is set).
+//  - stream: per-step data, reliable, volatile, keep-all (never loses a sample; a full writer blocks).
+//  - latched: transient-local, reliable: late joiners get what was published (grants, model, status).
+#pragma once
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+namespace cs::dds {
+
+eprosima::fastdds::dds::DataWriterQos stream_writer_qos();
+eprosima::fastdds::dds::DataReaderQos stream_reader_qos(int max_instances);
+
+// keep_all: every sample is kept for late joiners (grants); otherwise the last one per instance.
+eprosima::fastdds::dds::DataWriterQos latched_writer_qos(bool keep_all);
+eprosima::fastdds::dds::DataReaderQos latched_reader_qos(bool keep_all, int max_instances);
+
+}  // namespace cs::dds

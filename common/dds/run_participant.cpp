@@ -1,0 +1,134 @@
+// DDS participant of a run: loopback-only transports by default (TOOLCHAIN.md §2, §9), partitions, topics.
+#include "dds/run_participant.h"
+
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include "dds/topic_names.h"
+
+namespace cs::dds {
+
+using eprosima::fastrtps::Duration_t;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+namespace {
+Duration_t seconds(double s) {
+  int whole = static_cast<int>(s);
+  return Duration_t(whole, static_cast<uint32_t>((s - whole) * 1e9));
+}
+}  // namespace
+
+fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  factory->load_profiles();  // honour FASTRTPS_DEFAULT_PROFILES_FILE for explicit multi-host setups
+  fdds::DomainParticipantQos q;
+  factory->get_default_participant_qos(q);
+  q.name(opts.name.c_str());
+  auto& disc = q.wire_protocol().builtin.discovery_config;
+  disc.leaseDuration = seconds(opts.lease_duration_s);
+  disc.leaseDuration_announcementperiod = seconds(opts.lease_duration_s / 3.0);
+
+  switch (opts.transport) {
+    case Transport::kShm: {
+      // Shared memory only: no UDP socket at all; discovery goes through the SHM port (TOOLCHAIN.md §9).
+      q.transport().use_builtin_transports = false;
+      auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+      shm->segment_size(2 * 1024 * 1024);
+      q.transport().user_transports.push_back(shm);
+      break;
+    }
+    case Transport::kUdpLocalhost: {
+      // UDPv4 on 127.0.0.1 only, unicast discovery (no multicast), initial peers sized to the run.
+      q.transport().use_builtin_transports = false;
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      udp->interfaceWhiteList.push_back("127.0.0.1");
+      udp->maxInitialPeersRange = static_cast<uint32_t>(opts.expected_participants + 8);
+      q.transport().user_transports.push_back(udp);
+      Locator_t lo;
+      lo.kind = LOCATOR_KIND_UDPv4;
+      IPLocator::setIPv4(lo, 127, 0, 0, 1);
+      lo.port = 0;
+      q.wire_protocol().builtin.metatrafficUnicastLocatorList.clear();
+      q.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(lo);
+      q.wire_protocol().builtin.initialPeersList.clear();
+      q.wire_protocol().builtin.initialPeersList.push_back(lo);
+      break;
+    }
+    case Transport::kUdp:
+      // The user's explicit multi-host choice: Fast DDS defaults or the XML profile they load.
+      break;
+  }
+  return q;
+}
+
+RunParticipant::RunParticipant(const ParticipantOptions& opts, std::string run_id,
+                               fdds::DomainParticipantListener* listener, const fdds::StatusMask& mask)
+    : run_id_(std::move(run_id)), name_(opts.name) {
+  auto q = participant_qos(opts);
+  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<fdds::DomainId_t>(opts.domain_id), q, listener, mask);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(opts.domain_id));
+  }
+}
+
+RunParticipant::~RunParticipant() {
+  if (participant_ != nullptr) {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+}
+
+fdds::Topic* RunParticipant::create_topic(const std::string& topic_name, fdds::TypeSupport& ts) {
+  if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    // Already registered by another topic of the same type: fine.
+  }
+  fdds::Topic* t = participant_->create_topic(topic_name, ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw std::runtime_error("cannot create topic " + topic_name);
+  topics_[topic_name] = t;
+  return t;
+}
+
+fdds::Publisher* RunParticipant::publisher(const std::string& partition) {
+  const std::string p = partition.empty() ? run_partition(run_id_) : partition;
+  auto it = publishers_.find(p);
+  if (it != publishers_.end()) return it->second;
+  fdds::PublisherQos q = fdds::PUBLISHER_QOS_DEFAULT;
+  q.partition().push_back(p.c_str());
+  fdds::Publisher* pub = participant_->create_publisher(q);
+  if (pub == nullptr) throw std::runtime_error("cannot create a publisher in partition " + p);
+  publishers_[p] = pub;
+  return pub;
+}
+
+fdds::Subscriber* RunParticipant::subscriber(const std::string& partition) {
+  const std::string p = partition.empty() ? run_partition(run_id_) : partition;
+  auto it = subscribers_.find(p);
+  if (it != subscribers_.end()) return it->second;
+  fdds::SubscriberQos q = fdds::SUBSCRIBER_QOS_DEFAULT;
+  q.partition().push_back(p.c_str());
+  fdds::Subscriber* sub = participant_->create_subscriber(q);
+  if (sub == nullptr) throw std::runtime_error("cannot create a subscriber in partition " + p);
+  subscribers_[p] = sub;
+  return sub;
+}
+
+fdds::DataWriter* RunParticipant::writer(fdds::Topic* t, const fdds::DataWriterQos& q, const std::string& partition,
+                                         fdds::DataWriterListener* l) {
+  fdds::DataWriter* w = publisher(partition)->create_datawriter(t, q, l);
+  if (w == nullptr) throw std::runtime_error("cannot create a writer on " + t->get_name());
+  return w;
+}
+
+fdds::DataReader* RunParticipant::reader(fdds::Topic* t, const fdds::DataReaderQos& q, const std::string& partition,
+                                         fdds::DataReaderListener* l) {
+  fdds::DataReader* r = subscriber(partition)->create_datareader(t, q, l);
+  if (r == nullptr) throw std::runtime_error("cannot create a reader on " + t->get_name());
+  return r;
+}
+
+}  // namespace cs::dds

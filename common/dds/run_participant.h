@@ -1,0 +1,76 @@
+// One DDS participant of a run: transports (loopback SHM by default), liveliness lease, the run's partitions,
+// topics registered once, and every entity deleted on destruction. Fast DDS usage follows its examples.
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "scenario/scenario.h"
+
+namespace cs::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+struct ParticipantOptions {
+  int domain_id = 0;
+  Transport transport = Transport::kShm;
+  std::string name;           // participant name, e.g. "satellite/sat-1"
+  int expected_participants = 16;  // sizes UDP initial-peer probing on loopback (TOOLCHAIN.md §9)
+  double lease_duration_s = 3.0;   // a dead process is noticed by its peers after this long
+};
+
+class RunParticipant {
+ public:
+  RunParticipant(const ParticipantOptions& opts, std::string run_id,
+                 fdds::DomainParticipantListener* listener = nullptr,
+                 const fdds::StatusMask& mask = fdds::StatusMask::none());
+  ~RunParticipant();
+  RunParticipant(const RunParticipant&) = delete;
+  RunParticipant& operator=(const RunParticipant&) = delete;
+
+  fdds::DomainParticipant* participant() const { return participant_; }
+  const std::string& run_id() const { return run_id_; }
+  const std::string& name() const { return name_; }
+
+  // Registers the type (once) and creates the topic (once).
+  template <class PubSubType>
+  fdds::Topic* topic(const std::string& topic_name) {
+    auto it = topics_.find(topic_name);
+    if (it != topics_.end()) return it->second;
+    fdds::TypeSupport ts(new PubSubType());
+    return create_topic(topic_name, ts);
+  }
+
+  // Publisher / subscriber for one partition ("" = the run's partition), created once each.
+  fdds::Publisher* publisher(const std::string& partition = "");
+  fdds::Subscriber* subscriber(const std::string& partition = "");
+
+  fdds::DataWriter* writer(fdds::Topic* t, const fdds::DataWriterQos& q, const std::string& partition = "",
+                           fdds::DataWriterListener* l = nullptr);
+  fdds::DataReader* reader(fdds::Topic* t, const fdds::DataReaderQos& q, const std::string& partition = "",
+                           fdds::DataReaderListener* l = nullptr);
+
+ private:
+  fdds::Topic* create_topic(const std::string& topic_name, fdds::TypeSupport& ts);
+
+  std::string run_id_;
+  std::string name_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  std::map<std::string, fdds::Topic*> topics_;
+  std::map<std::string, fdds::Publisher*> publishers_;
+  std::map<std::string, fdds::Subscriber*> subscribers_;
+};
+
+// Participant QoS for a transport choice (exposed for tools and tests).
+fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts);
+
+}  // namespace cs::dds

@@ -1,0 +1,77 @@
+// What every process of a run shares: its participant (named "<process>@<run_id>"), a watch over the other
+// processes' participants (a dead peer is noticed within the lease duration), its status and event writers,
+// the run-control reader with its grant tracker, and one GuardCondition that wakes its WaitSet on any of it.
+#pragma once
+#include <atomic>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+
+#include "Event.h"
+#include "ProcessStatus.h"
+#include "RunControl.h"
+#include "dds/grant_tracker.h"
+#include "dds/run_participant.h"
+#include "scenario/scenario.h"
+
+namespace cs::dds {
+
+class ServiceNode : public fdds::DomainParticipantListener {
+ public:
+  ServiceNode(const Scenario& sc, std::string process_name, constellation::ProcessRole role, std::string run_id,
+              std::string scenario_digest);
+  ~ServiceNode() override;
+
+  RunParticipant& dds() { return *dds_; }
+  const std::string& name() const { return name_; }
+  const std::string& run_id() const { return run_id_; }
+  const std::string& scenario_digest() const { return scenario_digest_; }
+
+  // Woken on: a shutdown signal, a peer lost, and whatever the service attaches to it.
+  fdds::GuardCondition& wake() { return wake_; }
+  void trigger_wake() { wake_.set_trigger_value(true); }
+  void clear_wake() { wake_.set_trigger_value(false); }
+
+  // Peers (process names of this run) whose participant disappeared (lease expired or left).
+  std::vector<std::string> lost_peers();
+  std::set<std::string> present_peers();
+
+  void publish_status(constellation::ProcessStatus& s);  // fills name, role, run id, digest
+  void publish_status(constellation::ProcessPhase phase, std::uint64_t step, double t_s, const std::string& detail);
+  void publish_event(constellation::Severity sev, const std::string& code, const std::string& message,
+                     std::uint64_t step, double t_s);
+
+  // Run control (grants): the reader's condition can be attached to a WaitSet; drain() feeds the tracker.
+  fdds::DataReader* run_control_reader() { return run_control_reader_; }
+  GrantTracker& grants() { return grants_; }
+  // Takes every pending run-control sample; returns false on a protocol error (see grants().error()).
+  bool drain_run_control();
+
+  void on_participant_discovery(fdds::DomainParticipant* p,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+
+ private:
+  std::string name_;
+  constellation::ProcessRole role_;
+  std::string run_id_;
+  std::string scenario_digest_;
+  std::unique_ptr<RunParticipant> dds_;
+  fdds::GuardCondition wake_;
+  fdds::DataWriter* status_writer_ = nullptr;
+  fdds::DataWriter* event_writer_ = nullptr;
+  fdds::DataReader* run_control_reader_ = nullptr;
+  GrantTracker grants_;
+  std::mutex peers_mutex_;
+  std::set<std::string> present_;
+  std::vector<std::string> lost_;
+};
+
+// Participant name of a process of a run, and its inverse (empty when it belongs to another run).
+std::string participant_name(const std::string& process_name, const std::string& run_id);
+std::string process_of_participant(const std::string& participant_name, const std::string& run_id);
+
+}  // namespace cs::dds

@@ -1,0 +1,102 @@
+// Calendar epochs and Earth rotation: ISO-8601 UTC parsing, Julian date (Fliegel & Van Flandern 1968), GMST of
+// IAU 1982 (Vallado, Fundamentals of Astrodynamics, eq. 3-47) — MODELS.md §1.
+#include "math/time_scales.h"
+
+#include <cctype>
+#include <cmath>
+
+namespace cs {
+namespace {
+
+bool is_leap(int y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
+
+int days_in_month(int y, int m) {
+  static const int kDays[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  return (m == 2 && is_leap(y)) ? 29 : kDays[m - 1];
+}
+
+// Reads exactly `n` decimal digits at text[*pos].
+bool read_digits(const std::string& text, std::size_t* pos, int n, int* value) {
+  if (*pos + n > text.size()) return false;
+  int v = 0;
+  for (int k = 0; k < n; ++k) {
+    const char c = text[*pos + k];
+    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+    v = v * 10 + (c - '0');
+  }
+  *pos += n;
+  *value = v;
+  return true;
+}
+
+bool expect(const std::string& text, std::size_t* pos, char c) {
+  if (*pos >= text.size() || text[*pos] != c) return false;
+  ++*pos;
+  return true;
+}
+
+}  // namespace
+
+std::optional<double> parse_iso8601_utc_to_jd(const std::string& text) {
+  std::size_t pos = 0;
+  int year = 0, month = 0, day = 0, hour = 0, minute = 0;
+  double second = 0;
+  if (!read_digits(text, &pos, 4, &year) || !expect(text, &pos, '-') || !read_digits(text, &pos, 2, &month) ||
+      !expect(text, &pos, '-') || !read_digits(text, &pos, 2, &day)) {
+    return std::nullopt;
+  }
+  if (month < 1 || month > 12 || day < 1 || day > days_in_month(year, month)) return std::nullopt;
+  if (pos < text.size()) {
+    if (text[pos] != 'T' && text[pos] != 't' && text[pos] != ' ') return std::nullopt;
+    ++pos;
+    int isec = 0;
+    if (!read_digits(text, &pos, 2, &hour) || !expect(text, &pos, ':') || !read_digits(text, &pos, 2, &minute) ||
+        !expect(text, &pos, ':') || !read_digits(text, &pos, 2, &isec)) {
+      return std::nullopt;
+    }
+    second = isec;
+    if (pos < text.size() && (text[pos] == '.' || text[pos] == ',')) {
+      ++pos;
+      double scale = 0.1;
+      std::size_t digits = 0;
+      while (pos < text.size() && std::isdigit(static_cast<unsigned char>(text[pos]))) {
+        second += scale * (text[pos] - '0');
+        scale *= 0.1;
+        ++pos;
+        ++digits;
+      }
+      if (digits == 0) return std::nullopt;
+    }
+    if (pos < text.size() && (text[pos] == 'Z' || text[pos] == 'z')) ++pos;
+    if (pos != text.size()) return std::nullopt;
+    if (hour > 23 || minute > 59 || second >= 61.0) return std::nullopt;  // 60.x: a leap second
+  }
+  return julian_date(year, month, day, hour, minute, second);
+}
+
+double julian_date(int year, int month, int day, int hour, int minute, double second) {
+  // Julian day number at noon (Gregorian calendar), integer arithmetic.
+  const long y = year, m = month, d = day;
+  const long a = (m - 14) / 12;  // −1 for Jan/Feb, else 0 (truncating division)
+  const long jdn =
+      (1461 * (y + 4800 + a)) / 4 + (367 * (m - 2 - 12 * a)) / 12 - (3 * ((y + 4900 + a) / 100)) / 4 + d - 32075;
+  const double day_fraction = (hour * 3600.0 + minute * 60.0 + second) / 86400.0;
+  return static_cast<double>(jdn) - 0.5 + day_fraction;
+}
+
+double gmst_rad(double jd_ut1) {
+  // GMST(s) = 67310.54841 + (876600 h + 8640184.812866 s) T + 0.093104 T² − 6.2e-6 T³, T = (JD − 2451545)/36525.
+  // The 876600 h · T term equals 86400 s · (JD − 2451545): it is split into the whole days since the preceding
+  // 0h UT1 (≡ 43200 s mod 86400, as JD0 − 2451545 is an integer + 0.5) plus the seconds of the day, so that the
+  // large multiple of 86400 s never costs precision.
+  const double jd0 = std::floor(jd_ut1 - 0.5) + 0.5;  // preceding 0h UT1
+  const double sec_of_day = (jd_ut1 - jd0) * 86400.0;
+  const double t = (jd_ut1 - 2451545.0) / 36525.0;
+  double gmst_s = 67310.54841 + 8640184.812866 * t + 0.093104 * t * t - 6.2e-6 * t * t * t;
+  gmst_s += std::fmod((jd0 - 2451545.0) * 86400.0, 86400.0) + sec_of_day;
+  double g = std::fmod(gmst_s, 86400.0);
+  if (g < 0) g += 86400.0;
+  return g * (6.283185307179586476925286766559 / 86400.0);
+}
+
+}  // namespace cs

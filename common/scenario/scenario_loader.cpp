@@ -1,0 +1,486 @@
+// Loads and validates a scenario YAML (docs/scenario-reference.md) into cs::Scenario and resolves initial states.
+#include "scenario/scenario_loader.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include "math/frames.h"
+#include "math/time_scales.h"
+#include "models/hcw.h"
+#include "scenario/yaml_schema.h"
+
+namespace cs {
+
+ScenarioError::ScenarioError(const std::string& file, int line, int column, const std::string& key,
+                             const std::string& what)
+    : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": key '" + key +
+                         "': " + what),
+      file_(file),
+      key_(key),
+      line_(line),
+      column_(column) {}
+
+namespace {
+
+using yaml_schema::format_number;
+using yaml_schema::join;
+using yaml_schema::Map;
+using yaml_schema::Range;
+using yaml_schema::Value;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr double kCircularTolerance = 1e-9;  // e, |r·v|/(|r||v|) and |v|²r/μ − 1 of an HCW chief
+constexpr double kMultipleTolerance = 1e-9;  // duration_s / step_s, relative
+constexpr const char* kCommandLine = "command line";
+
+const std::vector<std::string> kTransportNames = {"shm", "udp-localhost", "udp"};
+const Transport kTransports[] = {Transport::kShm, Transport::kUdpLocalhost, Transport::kUdp};
+
+// Error unless duration is a whole number (>= 1) of steps within kMultipleTolerance relative.
+std::optional<std::string> multiple_problem(double duration_s, double step_s) {
+  const double n = std::round(duration_s / step_s);
+  if (n >= 1 && std::abs(duration_s - n * step_s) <= kMultipleTolerance * duration_s) return std::nullopt;
+  char steps[32];
+  std::snprintf(steps, sizeof steps, "%.10g", duration_s / step_s);
+  return "must be a whole multiple of step_s = " + format_number(step_s) + " s, got " + format_number(duration_s) +
+         " s = " + steps + " steps";
+}
+
+bool valid_id(const std::string& id) {
+  if (id.empty() || id.size() > 32) return false;
+  for (const char ch : id) {
+    const bool ok = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_' ||
+                    ch == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+Vec3 vec3(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
+
+// Where each satellite's orbit was written, for the cross-checks that run after all satellites are read.
+struct SatelliteSource {
+  std::string path;                     // satellites[i]
+  std::optional<Value> id;              // the id's value
+  std::optional<Value> chief;           // orbit.hcw.chief, for hcw placements
+  std::optional<Value> eccentricity;    // orbit.elements.e when given
+};
+
+class Loader {
+ public:
+  explicit Loader(std::string file) : file_(std::move(file)) {}
+
+  Scenario load(const std::string& text) {
+    std::vector<YAML::Node> docs;
+    try {
+      docs = YAML::LoadAll(text);
+    } catch (const YAML::Exception& e) {
+      yaml_schema::fail(file_, e.mark, "", "YAML syntax error: " + e.msg);
+    }
+    if (docs.empty()) {
+      yaml_schema::fail(file_, YAML::Mark(), "",
+                        "the document is empty; a scenario is a mapping with at least name, epoch, step_s, "
+                        "duration_s and satellites");
+    }
+    if (docs.size() > 1) {
+      yaml_schema::fail(file_, docs[1].Mark(), "",
+                        "a scenario file holds one YAML document; a second one starts here (after '---')");
+    }
+    Value root(&file_, docs[0], "", docs[0].Mark());
+    read_root(root);
+    return std::move(sc_);
+  }
+
+ private:
+  void read_root(const Value& root) {
+    const Map m = root.map({"name", "epoch", "step_s", "duration_s", "constants", "environment", "integrator", "run",
+                            "satellites"});
+    sc_.source_path = file_;
+    sc_.name = m.require("name").string();
+
+    const Value epoch = m.require("epoch");
+    sc_.epoch_iso = epoch.string();
+    const std::optional<double> jd = parse_iso8601_utc_to_jd(sc_.epoch_iso);
+    if (!jd) epoch.fail("expected an ISO-8601 UTC time such as 2012-01-01T00:00:00Z, got " + epoch.found());
+    sc_.epoch_jd_utc = *jd;
+
+    sc_.step_s = m.require("step_s").number(Range::positive());
+    const Value duration = m.require("duration_s");
+    sc_.duration_s = duration.number(Range::positive());
+    if (const auto problem = multiple_problem(sc_.duration_s, sc_.step_s)) duration.fail(*problem);
+
+    if (const auto v = m.get("constants")) read_constants(*v);
+    if (const auto v = m.get("environment")) read_environment(*v);
+    if (const auto v = m.get("integrator")) read_integrator(*v);
+    if (const auto v = m.get("run")) read_run(*v);
+
+    sc_.environment.epoch_jd_utc = sc_.epoch_jd_utc;
+    sc_.environment.earth.angle_at_epoch_rad = gmst_rad(sc_.epoch_jd_utc);
+
+    read_satellites(m.require("satellites"));
+  }
+
+  void read_constants(const Value& v) {
+    const Map m = v.map({"mu_m3_s2", "j2", "r_e_m", "earth_rotation_rad_s", "mean_earth_radius_m"});
+    GravityModel& g = sc_.environment.gravity;
+    if (const auto x = m.get("mu_m3_s2")) g.mu_m3_s2 = x->number(Range::positive());
+    if (const auto x = m.get("j2")) g.j2 = x->number(Range::half_open(0, 1));
+    if (const auto x = m.get("r_e_m")) g.r_e_m = x->number(Range::positive());
+    if (const auto x = m.get("earth_rotation_rad_s")) sc_.environment.earth.rate_rad_s = x->number(Range::at_least(0));
+    if (const auto x = m.get("mean_earth_radius_m")) sc_.mean_earth_radius_m = x->number(Range::positive());
+  }
+
+  void read_environment(const Value& v) {
+    const Map m = v.map({"gravity", "atmosphere", "magnetic_field", "space_weather"});
+    EnvironmentConfig& env = sc_.environment;
+    if (const auto g = m.get("gravity")) {
+      const Map gm = g->map({"j2"});
+      if (const auto x = gm.get("j2")) env.gravity.j2_enabled = x->boolean();
+    }
+    if (const auto a = m.get("atmosphere")) {
+      const Map am = a->map({"model", "density_kg_m3", "corotating"});
+      if (const auto x = am.get("model")) {
+        const AtmosphereKind kinds[] = {AtmosphereKind::kNone, AtmosphereKind::kConstant, AtmosphereKind::kExponential};
+        env.atmosphere.kind = kinds[x->choice({"none", "constant", "exponential"})];
+      }
+      if (const auto x = am.get("density_kg_m3")) {
+        if (env.atmosphere.kind != AtmosphereKind::kConstant) {
+          x->fail(std::string("only used by model 'constant'; the model here is ") +
+                  (env.atmosphere.kind == AtmosphereKind::kNone ? "'none'" : "'exponential'") +
+                  (am.has("model") ? "" : " (the default)"));
+        }
+        env.atmosphere.constant_density_kg_m3 = x->number(Range::positive());
+      }
+      if (const auto x = am.get("corotating")) env.atmosphere.corotating = x->boolean();
+    }
+    if (const auto f = m.get("magnetic_field")) {
+      const Map fm = f->map({"model", "g10_nT", "g11_nT", "h11_nT"});
+      if (const auto x = fm.get("model")) {
+        env.magnetic = x->choice({"none", "tilted-dipole"}) == 0 ? MagneticFieldKind::kNone
+                                                                 : MagneticFieldKind::kTiltedDipole;
+      }
+      const std::pair<const char*, double*> coefficients[] = {
+          {"g10_nT", &env.dipole.g10_nT}, {"g11_nT", &env.dipole.g11_nT}, {"h11_nT", &env.dipole.h11_nT}};
+      for (const auto& [key, target] : coefficients) {
+        if (const auto x = fm.get(key)) {
+          if (env.magnetic != MagneticFieldKind::kTiltedDipole) {
+            x->fail("only used by model 'tilted-dipole'; the model here is 'none'");
+          }
+          *target = x->number(Range::closed(-1e5, 1e5));
+        }
+      }
+    }
+    if (const auto w = m.get("space_weather")) {
+      const Map wm = w->map({"f107", "f107_avg", "kp"});
+      if (const auto x = wm.get("f107")) env.space_weather.f107 = x->number(Range::closed(0, 1000));
+      if (const auto x = wm.get("f107_avg")) env.space_weather.f107_avg = x->number(Range::closed(0, 1000));
+      if (const auto x = wm.get("kp")) env.space_weather.kp = x->number(Range::closed(0, 9));
+    }
+  }
+
+  void read_integrator(const Value& v) {
+    const Map m = v.map({"method", "rtol", "atol_position_m", "atol_velocity_m_s", "max_step_s"});
+    IntegratorSettings& s = sc_.integrator;
+    if (const auto x = m.get("method")) {
+      const IntegratorSettings::Method methods[] = {IntegratorSettings::Method::kVerner65,
+                                                    IntegratorSettings::Method::kDormandPrince54,
+                                                    IntegratorSettings::Method::kFehlberg78};
+      s.method = methods[x->choice({"verner-6-5", "dormand-prince-5-4", "fehlberg-7-8"})];
+    }
+    if (const auto x = m.get("rtol")) s.rtol = x->number({0, 1, true, true});
+    if (const auto x = m.get("atol_position_m")) s.atol_position_m = x->number(Range::positive());
+    if (const auto x = m.get("atol_velocity_m_s")) s.atol_velocity_m_s = x->number(Range::positive());
+    if (const auto x = m.get("max_step_s")) s.max_step_s = x->number(Range::at_least(0));
+  }
+
+  void read_run(const Value& v) {
+    const Map m = v.map({"domain_id", "transport", "realtime", "grant_window_steps", "seed", "debug_publish_jitter_us"});
+    RunOptions& r = sc_.run;
+    if (const auto x = m.get("domain_id")) r.domain_id = static_cast<int>(x->integer(0, 232));
+    if (const auto x = m.get("transport")) r.transport = kTransports[x->choice(kTransportNames)];
+    if (const auto x = m.get("realtime")) r.realtime_factor = x->number(Range::at_least(0));
+    if (const auto x = m.get("grant_window_steps")) {
+      r.grant_window_steps = static_cast<int>(x->integer(1, std::numeric_limits<int>::max()));
+    }
+    if (const auto x = m.get("seed")) r.seed = x->unsigned_integer();
+    if (const auto x = m.get("debug_publish_jitter_us")) {
+      r.debug_publish_jitter_us = static_cast<int>(x->integer(0, 100000));
+    }
+  }
+
+  void read_satellites(const Value& v) {
+    if (!v.node().IsSequence()) v.fail("expected a list of satellites (lines starting with '- '), got " + v.found());
+    const std::vector<Value> items = v.list();
+    if (items.empty()) v.fail("expected at least one satellite, got an empty list");
+    std::map<std::string, std::size_t> index_of;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      sources_.push_back(SatelliteSource{items[i].path(), std::nullopt, std::nullopt, std::nullopt});
+      SatelliteSpec sat = read_satellite(items[i], sources_.back());
+      const auto [it, inserted] = index_of.emplace(sat.id, i);
+      if (!inserted) {
+        const SatelliteSource& first = sources_[it->second];
+        sources_.back().id->fail("duplicate satellite id '" + sat.id + "'; " + first.path + " (line " +
+                                 std::to_string(first.id->mark().line + 1) + ") already has it");
+      }
+      sc_.satellites.push_back(std::move(sat));
+    }
+    check_hcw_chiefs();
+  }
+
+  SatelliteSpec read_satellite(const Value& v, SatelliteSource& src) {
+    const Map m = v.map({"id", "mass_kg", "aero", "attitude", "orbit"});
+    SatelliteSpec sat;
+    src.id = m.require("id");
+    sat.id = src.id->string();
+    if (!valid_id(sat.id)) {
+      src.id->fail("expected an id of 1 to 32 characters from A-Z a-z 0-9 _ -, got " + src.id->found());
+    }
+    sat.mass_kg = m.require("mass_kg").number(Range::positive());
+    if (const auto x = m.get("aero")) read_aero(*x, sat.aero);
+    if (const auto x = m.get("attitude")) sat.q_body_to_lvlh = read_attitude(*x);
+    read_orbit(m.require("orbit"), sat.orbit, src);
+    return sat;
+  }
+
+  void read_aero(const Value& v, AeroProperties& aero) {
+    const Map m = v.map({"epsilon", "eta", "body_cd", "body_area_m2", "plates"});
+    if (const auto x = m.get("epsilon")) aero.epsilon = x->number(Range::closed(0, 1));
+    if (const auto x = m.get("eta")) aero.eta = x->number(Range::at_least(0));
+    if (const auto x = m.get("body_cd")) aero.body_cd = x->number(Range::at_least(0));
+    if (const auto x = m.get("body_area_m2")) aero.body_area_m2 = x->number(Range::at_least(0));
+    if (const auto x = m.get("plates")) {
+      for (const Value& item : x->list()) {
+        const Map pm = item.map({"normal_body", "area_m2"});
+        const Value normal = pm.require("normal_body");
+        const Vec3 n = vec3(normal.numbers(3));
+        if (!(n.norm() > 0)) normal.fail("a plate normal must be a non-zero vector, got [0, 0, 0]");
+        AeroPlate plate;
+        plate.normal_body = n.normalized();
+        plate.area_m2 = pm.require("area_m2").number(Range::positive());
+        aero.plates.push_back(plate);
+      }
+    }
+  }
+
+  Quat read_attitude(const Value& v) {
+    const Map m = v.map({"euler_lvlh_deg", "q_body_to_lvlh"});
+    const std::vector<std::string> given = m.present({"euler_lvlh_deg", "q_body_to_lvlh"});
+    if (given.size() > 1) {
+      m.fail_at_key(given[1], "give either euler_lvlh_deg or q_body_to_lvlh, not both ('" + given[0] +
+                                  "' is already given)");
+    }
+    if (const auto x = m.get("euler_lvlh_deg")) {
+      const std::vector<double> a = x->numbers(3);  // roll, pitch, yaw: body->LVLH = Rz(yaw) Ry(pitch) Rx(roll)
+      const Quat q = Eigen::AngleAxisd(a[2] * kDeg, Vec3::UnitZ()) * Eigen::AngleAxisd(a[1] * kDeg, Vec3::UnitY()) *
+                     Eigen::AngleAxisd(a[0] * kDeg, Vec3::UnitX());
+      return q.normalized();
+    }
+    if (const auto x = m.get("q_body_to_lvlh")) {
+      const std::vector<double> c = x->numbers(4);
+      Quat q(c[0], c[1], c[2], c[3]);
+      if (!(q.norm() > 1e-12)) x->fail("a rotation quaternion must be non-zero, got [0, 0, 0, 0]");
+      return q.normalized();
+    }
+    return Quat::Identity();
+  }
+
+  void read_orbit(const Value& v, InitialOrbit& orbit, SatelliteSource& src) {
+    const std::vector<std::string> kinds = {"elements", "eci", "hcw"};
+    const Map m = v.map(kinds);
+    const std::vector<std::string> given = m.present(kinds);
+    if (given.empty()) v.fail("give exactly one of elements, eci, hcw");
+    if (given.size() > 1) {
+      m.fail_at_key(given[1], "give exactly one of elements, eci, hcw ('" + given[0] + "' is already given)");
+    }
+    if (const auto x = m.get("elements")) {
+      orbit.kind = InitialOrbit::Kind::kElements;
+      read_elements(*x, orbit.elements, src);
+    } else if (const auto x = m.get("eci")) {
+      orbit.kind = InitialOrbit::Kind::kEci;
+      const Map em = x->map({"r_m", "v_m_s"});
+      const Value r = em.require("r_m");
+      orbit.eci.r_m = vec3(r.numbers(3));
+      orbit.eci.v_m_s = vec3(em.require("v_m_s").numbers(3));
+      if (!(orbit.eci.r_m.norm() > sc_.mean_earth_radius_m)) {
+        r.fail("|r| = " + format_number(orbit.eci.r_m.norm()) + " m is inside the Earth (mean radius " +
+               format_number(sc_.mean_earth_radius_m) + " m)");
+      }
+    } else if (const auto x = m.get("hcw")) {
+      orbit.kind = InitialOrbit::Kind::kHcw;
+      const Map hm = x->map({"chief", "c_m"});
+      src.chief = hm.require("chief");
+      orbit.hcw_chief = src.chief->string();
+      const std::vector<double> c = hm.require("c_m").numbers(6);
+      std::copy(c.begin(), c.end(), orbit.hcw_c.begin());
+    }
+  }
+
+  void read_elements(const Value& v, KeplerElements& el, SatelliteSource& src) {
+    const Map m = v.map({"a_m", "altitude_m", "e", "i_deg", "raan_deg", "argp_deg", "true_anomaly_deg"});
+    const std::vector<std::string> size_keys = m.present({"a_m", "altitude_m"});
+    if (size_keys.empty()) {
+      v.fail("missing the orbit size: give a_m (semi-major axis) or altitude_m (above the mean Earth radius)");
+    }
+    if (size_keys.size() > 1) m.fail_at_key(size_keys[1], "give either a_m or altitude_m, not both");
+    const Value size = *m.get(size_keys[0]);
+    if (size_keys[0] == "a_m") {
+      el.a_m = size.number(Range::positive());
+    } else {
+      el.a_m = sc_.mean_earth_radius_m + size.number(Range::positive());
+    }
+    if (const auto x = m.get("e")) {
+      el.e = x->number(Range::half_open(0, 1));
+      src.eccentricity = *x;
+    }
+    if (const auto x = m.get("i_deg")) el.i_rad = x->number(Range::closed(0, 180)) * kDeg;
+    if (const auto x = m.get("raan_deg")) el.raan_rad = x->number() * kDeg;
+    if (const auto x = m.get("argp_deg")) el.argp_rad = x->number() * kDeg;
+    if (const auto x = m.get("true_anomaly_deg")) el.true_anomaly_rad = x->number() * kDeg;
+    const double perigee = el.a_m * (1 - el.e);
+    if (!(perigee > sc_.mean_earth_radius_m)) {
+      size.fail("perigee radius a(1 - e) = " + format_number(perigee) + " m is inside the Earth (mean radius " +
+                format_number(sc_.mean_earth_radius_m) + " m)");
+    }
+  }
+
+  void check_hcw_chiefs() {
+    std::vector<std::string> ids;
+    for (const auto& s : sc_.satellites) ids.push_back(s.id);
+    for (std::size_t i = 0; i < sc_.satellites.size(); ++i) {
+      const SatelliteSpec& sat = sc_.satellites[i];
+      if (sat.orbit.kind != InitialOrbit::Kind::kHcw) continue;
+      const Value& chief_value = *sources_[i].chief;
+      const std::string& chief_id = sat.orbit.hcw_chief;
+      if (chief_id == sat.id) chief_value.fail("a satellite cannot be its own chief");
+      const auto it = std::find(ids.begin(), ids.end(), chief_id);
+      if (it == ids.end()) {
+        std::string msg = "unknown chief '" + chief_id + "': no satellite has this id";
+        if (const auto c = yaml_schema::closest(chief_id, ids)) msg += ", did you mean '" + *c + "'?";
+        chief_value.fail(msg + " (ids: " + join(ids) + ")");
+      }
+      const std::size_t j = static_cast<std::size_t>(it - ids.begin());
+      const SatelliteSpec& chief = sc_.satellites[j];
+      const std::string where = " (" + sources_[j].path + ", line " + std::to_string(sources_[j].id->mark().line + 1) + ")";
+      switch (chief.orbit.kind) {
+        case InitialOrbit::Kind::kHcw:
+          chief_value.fail("chief '" + chief_id + "' is itself placed by hcw" + where +
+                           "; a chief's orbit must be given by elements or eci");
+        case InitialOrbit::Kind::kElements:
+          if (!(chief.orbit.elements.e < kCircularTolerance)) {
+            chief_value.fail("chief '" + chief_id + "' is not on a circular orbit: e = " +
+                             format_number(chief.orbit.elements.e) + where + "; HCW constants need e < 1e-9");
+          }
+          break;
+        case InitialOrbit::Kind::kEci: {
+          const Vec3& r = chief.orbit.eci.r_m;
+          const Vec3& vel = chief.orbit.eci.v_m_s;
+          const double flight = std::abs(r.dot(vel)) / (r.norm() * vel.norm());
+          const double energy = vel.squaredNorm() * r.norm() / sc_.environment.gravity.mu_m3_s2;
+          if (!(flight < kCircularTolerance) || !(std::abs(energy - 1) < kCircularTolerance)) {
+            chief_value.fail("chief '" + chief_id + "' is not on a circular orbit: its ECI state has |r.v|/(|r||v|) = " +
+                             format_number(flight) + " and |v|^2 r/mu = " + format_number(energy) + where +
+                             "; HCW constants need them within 1e-9 of 0 and 1");
+          }
+          break;
+        }
+      }
+    }
+  }
+
+  std::string file_;
+  Scenario sc_;
+  std::vector<SatelliteSource> sources_;
+};
+
+[[noreturn]] void command_line_error(const std::string& key, const std::string& message) {
+  throw ScenarioError(kCommandLine, 0, 0, key, message);
+}
+
+void apply_overrides(Scenario& sc, const ScenarioOverrides& o) {
+  if (o.duration_s) {
+    const double d = *o.duration_s;
+    if (!(std::isfinite(d) && d > 0)) command_line_error("duration_s", "out of range: must be > 0, got " + format_number(d));
+    if (const auto problem = multiple_problem(d, sc.step_s)) {
+      command_line_error("duration_s", *problem + " (step_s comes from " + sc.source_path + ")");
+    }
+    sc.duration_s = d;
+  }
+  if (o.realtime_factor) {
+    const double x = *o.realtime_factor;
+    if (!(std::isfinite(x) && x >= 0)) {
+      command_line_error("run.realtime", "out of range: must be >= 0 (0 = batch), got " + format_number(x));
+    }
+    sc.run.realtime_factor = x;
+  }
+  if (o.domain_id) {
+    if (*o.domain_id < 0 || *o.domain_id > 232) {
+      command_line_error("run.domain_id", "out of range: must be in 0..232, got " + std::to_string(*o.domain_id));
+    }
+    sc.run.domain_id = *o.domain_id;
+  }
+  if (o.debug_publish_jitter_us) {
+    if (*o.debug_publish_jitter_us < 0 || *o.debug_publish_jitter_us > 100000) {
+      command_line_error("run.debug_publish_jitter_us",
+                         "out of range: must be in 0..100000, got " + std::to_string(*o.debug_publish_jitter_us));
+    }
+    sc.run.debug_publish_jitter_us = *o.debug_publish_jitter_us;
+  }
+  if (o.transport) sc.run.transport = *o.transport;
+}
+
+}  // namespace
+
+Scenario load_scenario_text(const std::string& yaml_text, const std::string& display_name,
+                            const ScenarioOverrides& overrides) {
+  Scenario sc = Loader(display_name).load(yaml_text);
+  apply_overrides(sc, overrides);
+  return sc;
+}
+
+Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ScenarioError(path, 0, 0, "", "is a directory, not a scenario file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path, 0, 0, "", std::string("cannot open the file: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError(path, 0, 0, "", std::string("cannot read the file: ") + std::strerror(errno));
+  return load_scenario_text(text.str(), path, overrides);
+}
+
+StateVector initial_state_eci(const Scenario& sc, const SatelliteSpec& sat) {
+  switch (sat.orbit.kind) {
+    case InitialOrbit::Kind::kElements:
+      return elements_to_eci(sat.orbit.elements, sc.environment.gravity.mu_m3_s2);
+    case InitialOrbit::Kind::kEci:
+      return sat.orbit.eci;
+    case InitialOrbit::Kind::kHcw:
+      break;
+  }
+  std::string key = "orbit.hcw.chief";
+  for (std::size_t i = 0; i < sc.satellites.size(); ++i) {
+    if (sc.satellites[i].id == sat.id) key = "satellites[" + std::to_string(i) + "]." + key;
+  }
+  const SatelliteSpec* chief = sc.find(sat.orbit.hcw_chief);
+  if (chief == nullptr) throw ScenarioError(sc.source_path, 0, 0, key, "unknown chief '" + sat.orbit.hcw_chief + "'");
+  if (chief->orbit.kind == InitialOrbit::Kind::kHcw) {
+    throw ScenarioError(sc.source_path, 0, 0, key, "chief '" + chief->id + "' is itself placed by hcw");
+  }
+  const StateVector c = initial_state_eci(sc, *chief);
+  const double omega = lvlh_angular_velocity_eci(c.r_m, c.v_m_s).norm();
+  return deputy_state_eci(c, hcw_state(sat.orbit.hcw_c, omega, 0.0));
+}
+
+}  // namespace cs

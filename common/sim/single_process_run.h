@@ -1,0 +1,31 @@
+// The same models as a distributed run, propagated in one process without DDS: the reference of the
+// multi-process tests (identical digests in lock-step coupling), of the coupling-error measurement (continuous
+// environment) and of the benchmark's distribution overhead.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "math/vector_types.h"
+#include "scenario/scenario.h"
+
+namespace cs {
+
+enum class CouplingMode {
+  kLockStep,    // environment sampled at t_k and held over [t_k, t_{k+1}], exactly as the distributed run
+  kContinuous,  // environment evaluated inside the integrator at every right-hand-side call
+};
+
+struct SingleProcessResult {
+  std::string state_digest;                     // same definition as summary.json's state_digest
+  std::map<std::string, StateVector> final_eci;  // by satellite id
+  long rhs_evaluations = 0;
+  double wall_s = 0;
+};
+
+using StateObserver = std::function<void(std::uint64_t step, const std::string& sat_id, const StateVector& s)>;
+
+SingleProcessResult run_single_process(const Scenario& sc, CouplingMode mode, const StateObserver& observe = {});
+
+}  // namespace cs

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package the simulator needs to build, test and plot. Idempotent: installs only
+# what is missing, and does nothing (no apt-get update) when everything is already there.
+set -euo pipefail
+PACKAGES=(
+  build-essential cmake pkg-config git      # compiler and build
+  libfastrtps-dev fastddsgen fastdds-tools   # Fast DDS 2.9: DDS middleware, IDL code generator, shm/discovery tools
+  default-jre-headless                       # runs fastddsgen (a Java program)
+  libeigen3-dev                              # vectors, matrices, quaternions
+  libsundials-dev                            # ARKODE explicit adaptive Runge-Kutta integrator
+  libyaml-cpp-dev                            # scenario files
+  libcli11-dev                               # command-line parsing of every executable
+  nlohmann-json3-dev                         # summary.json and other machine-readable outputs
+  libssl-dev                                 # SHA-256 for the state digest
+  libgtest-dev googletest                    # unit and integration tests
+  python3 python3-matplotlib python3-numpy   # plots of run results (Debian's /usr/bin/python3)
+  procps                                     # pgrep/ps used by tests to check that no process is left
+)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[[ $(id -u) == 0 ]] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,28 @@
+// Subcommands of the `constellation` CLI.
+#pragma once
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace cs {
+
+struct RunCommandOptions {
+  std::string scenario;
+  std::string out_dir;
+  std::optional<double> duration_s;
+  std::optional<double> realtime;
+  std::optional<int> domain_id;
+  std::string transport;
+  std::optional<int> debug_jitter_us;
+  bool quiet = false;
+  std::string start_order = "supervisor-first";  // or "satellites-first" (determinism tests)
+};
+
+void add_run_command(CLI::App& app, RunCommandOptions& o);
+int run_command(const RunCommandOptions& o);
+
+void add_validate_command(CLI::App& app, std::string& scenario);
+int validate_command(const std::string& scenario);
+
+}  // namespace cs

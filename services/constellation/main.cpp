@@ -1,0 +1,19 @@
+// constellation: the user's command line — run a scenario as a set of processes, validate a scenario.
+#include <iostream>
+
+#include "commands.h"
+#include "process/shutdown_signal.h"
+
+int main(int argc, char** argv) {
+  cs::block_shutdown_signals();
+  CLI::App app{"constellation: distributed spacecraft-constellation simulator (every satellite its own process)"};
+  app.require_subcommand(1);
+  cs::RunCommandOptions run;
+  std::string validate_scenario;
+  cs::add_run_command(app, run);
+  cs::add_validate_command(app, validate_scenario);
+  CLI11_PARSE(app, argc, argv);
+  if (app.got_subcommand("run")) return cs::run_command(run);
+  if (app.got_subcommand("validate")) return cs::validate_command(validate_scenario);
+  return 2;
+}

@@ -1,0 +1,158 @@
+// Environment responder: the reply is computed in the reader's listener (no hand-off to another thread), which
+// keeps one step of the lock-step loop close to one DDS round trip.
+#include "environment_service.h"
+
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <mutex>
+
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+
+#include "EnvironmentModelPubSubTypes.h"
+#include "EnvironmentSamplePubSubTypes.h"
+#include "SatelliteStatePubSubTypes.h"
+#include "dds/message_conversions.h"
+#include "dds/qos_profiles.h"
+#include "dds/service_node.h"
+#include "dds/topic_names.h"
+#include "models/environment_models.h"
+#include "process/shutdown_signal.h"
+
+namespace cs {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+class EnvironmentService : public fdds::DataReaderListener {
+ public:
+  EnvironmentService(const Scenario& sc, const EnvironmentServiceOptions& o)
+      : sc_(sc),
+        models_(sc.environment),
+        node_(sc, "environment", constellation::ROLE_ENVIRONMENT, o.run_id, o.scenario_digest) {
+    auto& d = node_.dds();
+    model_writer_ = d.writer(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
+                             dds::latched_writer_qos(false));
+    auto* sample_topic = d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic);
+    for (const auto& s : sc.satellites) {
+      sample_writers_[s.id] =
+          d.writer(sample_topic, dds::stream_writer_qos(), dds::satellite_partition(o.run_id, s.id));
+    }
+    const int n = static_cast<int>(sc.satellites.size());
+    state_reader_ = d.reader(d.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic),
+                             dds::stream_reader_qos(n), "", this);
+    waitset_.attach_condition(node_.wake());
+    rc_cond_ = &node_.run_control_reader()->get_statuscondition();
+    rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
+    waitset_.attach_condition(*rc_cond_);
+    match_cond_ = &state_reader_->get_statuscondition();
+    match_cond_->set_enabled_statuses(fdds::StatusMask::subscription_matched());
+    waitset_.attach_condition(*match_cond_);
+    for (auto& [id, w] : sample_writers_) {
+      auto* c = &w->get_statuscondition();
+      c->set_enabled_statuses(fdds::StatusMask::publication_matched());
+      waitset_.attach_condition(*c);
+      writer_conds_.push_back(c);
+    }
+  }
+
+  void wake() { node_.trigger_wake(); }
+
+  // Reader listener: one sample per satellite state received, written at once.
+  void on_data_available(fdds::DataReader* reader) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    constellation::SatelliteState st;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&st, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      auto it = sample_writers_.find(st.sat_id().to_string());
+      if (it == sample_writers_.end()) continue;
+      if (st.step() >= sc_.steps()) continue;  // the final state needs no sample
+      StateVector s{dds::to_vec3(st.r_eci_m()), dds::to_vec3(st.v_eci_m_s())};
+      const EnvironmentSampleData data = models_.sample(s, st.t_s());
+      sample_msg_.sat_id(st.sat_id());
+      sample_msg_.step(st.step());
+      sample_msg_.t_s(st.t_s());
+      dds::fill_sample(data, &sample_msg_);
+      it->second->write(&sample_msg_);
+      ++samples_written_;
+    }
+  }
+
+  int run() {
+    node_.publish_status(constellation::PROC_STARTING, 0, 0, "");
+    auto model_msg = dds::to_msg(sc_.environment, node_.run_id());
+    model_writer_->write(&model_msg);
+    const auto deadline = Clock::now() + std::chrono::seconds(120);
+    bool ready = false;
+    while (!node_.grants().finished()) {
+      if (!ready && all_matched()) {
+        ready = true;
+        for (auto* c : writer_conds_) waitset_.detach_condition(*c);
+        waitset_.detach_condition(*match_cond_);
+        node_.publish_status(constellation::PROC_READY, 0, 0, "");
+      }
+      if (!ready && Clock::now() > deadline) return fail("satellites not matched within 120 s", 1);
+      fdds::ConditionSeq active;
+      waitset_.wait(active, eprosima::fastrtps::Duration_t(1, 0));
+      node_.clear_wake();
+      if (shutdown_requested()) return 128 + shutdown_signal_number();
+      if (!node_.drain_run_control()) return fail("run control: " + node_.grants().error(), 4);
+      if (node_.grants().aborted()) return fail("run aborted: " + node_.grants().reason(), 3);
+      if (node_.grants().finished()) break;
+      for (const auto& p : node_.lost_peers()) {
+        if (p == "supervisor") return fail("supervisor lost (its participant disappeared)", 3);
+      }
+    }
+    node_.publish_status(constellation::PROC_FINISHED, sc_.steps(), sc_.duration_s,
+                         std::to_string(samples_written_) + " samples");
+    return 0;
+  }
+
+ private:
+  bool all_matched() {
+    fdds::SubscriptionMatchedStatus sm;
+    state_reader_->get_subscription_matched_status(sm);
+    if (sm.current_count < static_cast<int>(sc_.satellites.size())) return false;
+    for (auto& [id, w] : sample_writers_) {
+      fdds::PublicationMatchedStatus pm;
+      w->get_publication_matched_status(pm);
+      if (pm.current_count < 1) return false;
+    }
+    fdds::SubscriptionMatchedStatus rcm;
+    node_.run_control_reader()->get_subscription_matched_status(rcm);
+    return rcm.current_count >= 1;
+  }
+
+  int fail(const std::string& why, int code) {
+    std::cerr << "environment: " << why << std::endl;
+    node_.publish_status(constellation::PROC_FAILED, 0, 0, why);
+    return code;
+  }
+
+  const Scenario& sc_;
+  EnvironmentModels models_;
+  dds::ServiceNode node_;
+  fdds::DataWriter* model_writer_ = nullptr;
+  std::map<std::string, fdds::DataWriter*> sample_writers_;
+  fdds::DataReader* state_reader_ = nullptr;
+  fdds::WaitSet waitset_;
+  fdds::StatusCondition* rc_cond_ = nullptr;
+  fdds::StatusCondition* match_cond_ = nullptr;
+  std::vector<fdds::StatusCondition*> writer_conds_;
+  std::mutex mutex_;
+  constellation::EnvironmentSample sample_msg_;
+  std::uint64_t samples_written_ = 0;
+};
+
+}  // namespace
+
+int run_environment_service(const Scenario& sc, const EnvironmentServiceOptions& opts) {
+  EnvironmentService svc(sc, opts);
+  start_shutdown_watch([&svc](int) { svc.wake(); });
+  return svc.run();
+}
+
+}  // namespace cs

@@ -1,0 +1,30 @@
+// satellite: one spacecraft of a run as its own process (started by `constellation run`, or by hand on any host).
+#include <iostream>
+
+#include "process/service_args.h"
+#include "process/shutdown_signal.h"
+#include "satellite_service.h"
+#include "scenario/scenario_loader.h"
+
+int main(int argc, char** argv) {
+  cs::block_shutdown_signals();
+  CLI::App app{"satellite: integrates one spacecraft of a scenario in lock-step with the run over DDS"};
+  cs::ServiceArgs args;
+  std::string sat_id;
+  cs::add_service_args(app, args);
+  app.add_option("--id", sat_id, "id of the satellite in the scenario")->required();
+  CLI11_PARSE(app, argc, argv);
+  cs::resolve_transport(args);
+  try {
+    const cs::Scenario sc = cs::load_scenario(args.scenario_path, args.overrides);
+    if (sc.find(sat_id) == nullptr) {
+      std::cerr << "satellite: no satellite '" << sat_id << "' in " << args.scenario_path << std::endl;
+      return 2;
+    }
+    cs::SatelliteServiceOptions o{sat_id, args.run_id, cs::scenario_fingerprint(args.scenario_path, args.overrides)};
+    return cs::run_satellite_service(sc, o);
+  } catch (const std::exception& e) {
+    std::cerr << "satellite " << sat_id << ": " << e.what() << std::endl;
+    return 1;
+  }
+}

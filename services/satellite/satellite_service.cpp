@@ -1,0 +1,299 @@
+// Lock-step loop of one satellite over DDS; the physics is SatelliteOrbitModel (no DDS in it).
+#include "satellite_service.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <random>
+
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+
+#include "EnvironmentModelPubSubTypes.h"
+#include "EnvironmentSamplePubSubTypes.h"
+#include "SatelliteStatePubSubTypes.h"
+#include "dds/message_conversions.h"
+#include "dds/qos_profiles.h"
+#include "dds/service_node.h"
+#include "dds/topic_names.h"
+#include "digest/state_digest.h"
+#include "models/satellite_orbit_model.h"
+#include "process/shutdown_signal.h"
+#include "scenario/scenario_loader.h"
+
+namespace cs {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+using constellation::ProcessPhase;
+
+// Debug-only delay before a publication (determinism tests): a timed wait, not a wait for data.
+class PublishJitter {
+ public:
+  PublishJitter(int max_us, std::uint64_t seed) : max_us_(max_us), rng_(seed) {}
+  void inject() {
+    if (max_us_ <= 0) return;
+    std::uniform_int_distribution<int> d(0, max_us_);
+    std::unique_lock<std::mutex> lock(m_);
+    cv_.wait_until(lock, Clock::now() + std::chrono::microseconds(d(rng_)), [] { return false; });
+  }
+
+ private:
+  int max_us_;
+  std::mt19937_64 rng_;
+  std::mutex m_;
+  std::condition_variable cv_;
+};
+
+class SatelliteService {
+ public:
+  SatelliteService(const Scenario& sc, const SatelliteServiceOptions& o)
+      : sc_(sc),
+        spec_(*sc.find(o.sat_id)),
+        node_(sc, dds::satellite_process_name(o.sat_id), constellation::ROLE_SATELLITE, o.run_id, o.scenario_digest),
+        jitter_(sc.run.debug_publish_jitter_us, sc.run.seed ^ std::hash<std::string>{}(o.sat_id) ^
+                                                    static_cast<std::uint64_t>(Clock::now().time_since_epoch().count())) {
+    auto& d = node_.dds();
+    state_writer_ = d.writer(d.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic),
+                             dds::stream_writer_qos());
+    sample_reader_ = d.reader(d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
+                              dds::stream_reader_qos(1), dds::satellite_partition(o.run_id, o.sat_id));
+    model_reader_ = d.reader(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
+                             dds::latched_reader_qos(false, 1));
+    waitset_.attach_condition(node_.wake());
+    sample_cond_ = &sample_reader_->get_statuscondition();
+    sample_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
+    waitset_.attach_condition(*sample_cond_);
+    rc_cond_ = &node_.run_control_reader()->get_statuscondition();
+    rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
+    waitset_.attach_condition(*rc_cond_);
+    model_cond_ = &model_reader_->get_statuscondition();
+    model_cond_->set_enabled_statuses(fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+    waitset_.attach_condition(*model_cond_);
+    writer_cond_ = &state_writer_->get_statuscondition();
+    writer_cond_->set_enabled_statuses(fdds::StatusMask::publication_matched());
+    waitset_.attach_condition(*writer_cond_);
+  }
+
+  void wake() { node_.trigger_wake(); }
+
+  int run() {
+    node_.publish_status(constellation::PROC_STARTING, 0, 0, "");
+    if (int rc = wait_until_ready(); rc != 0) return rc;
+    node_.publish_status(constellation::PROC_READY, 0, 0, "");
+    if (int rc = wait_for_first_grant(); rc != 0) return rc;
+    return step_loop();
+  }
+
+ private:
+  // Blocks on the WaitSet (never polls); returns false when a stop condition holds (message in stop_).
+  bool wait_once(std::chrono::milliseconds timeout) {
+    fdds::ConditionSeq active;
+    waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout.count() / 1000),
+                                                          static_cast<uint32_t>((timeout.count() % 1000) * 1000000)));
+    node_.clear_wake();
+    if (shutdown_requested()) {
+      stop_ = "stopped by signal " + std::to_string(shutdown_signal_number());
+      exit_code_ = 128 + shutdown_signal_number();
+      return false;
+    }
+    if (!node_.drain_run_control()) {
+      stop_ = "run control: " + node_.grants().error();
+      exit_code_ = 4;
+      return false;
+    }
+    if (node_.grants().aborted()) {
+      stop_ = "run aborted by the supervisor: " + node_.grants().reason();
+      exit_code_ = 3;
+      return false;
+    }
+    if (node_.grants().finished()) return true;  // peers may leave now
+    for (const auto& p : node_.lost_peers()) {
+      if (p == "supervisor" || p == "environment") {
+        stop_ = p + " lost (its participant disappeared)";
+        exit_code_ = 3;
+        return false;
+      }
+    }
+    drain_samples();
+    drain_model();
+    return true;
+  }
+
+  void drain_samples() {
+    constellation::EnvironmentSample s;
+    fdds::SampleInfo info;
+    while (sample_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) samples_[s.step()] = s;
+    }
+  }
+
+  void drain_model() {
+    constellation::EnvironmentModel m;
+    fdds::SampleInfo info;
+    while (model_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data && m.run_id().to_string() == node_.run_id()) {
+        env_ = dds::from_msg(m);
+        have_model_ = true;
+      }
+    }
+  }
+
+  int fail(const std::string& why) {
+    std::cerr << node_.name() << ": " << why << std::endl;
+    node_.publish_status(constellation::PROC_FAILED, k_, k_ * sc_.step_s, why);
+    return exit_code_ != 0 ? exit_code_ : 1;
+  }
+
+  int wait_until_ready() {
+    const auto deadline = Clock::now() + std::chrono::seconds(120);
+    for (;;) {
+      fdds::PublicationMatchedStatus pm;
+      state_writer_->get_publication_matched_status(pm);
+      fdds::SubscriptionMatchedStatus sm;
+      sample_reader_->get_subscription_matched_status(sm);
+      fdds::SubscriptionMatchedStatus rcm;
+      node_.run_control_reader()->get_subscription_matched_status(rcm);
+      if (have_model_ && pm.current_count >= 1 && sm.current_count >= 1 && rcm.current_count >= 1) {
+        model_ = std::make_unique<SatelliteOrbitModel>(spacecraft(), env_, sc_.integrator, 0.0,
+                                                       initial_state_eci(sc_, spec_));
+        // Matching is done: from now on only data and grants wake the loop.
+        waitset_.detach_condition(*writer_cond_);
+        waitset_.detach_condition(*model_cond_);
+        return 0;
+      }
+      if (Clock::now() > deadline) {
+        return fail("not matched with the environment and the supervisor within 120 s");
+      }
+      if (!wait_once(std::chrono::milliseconds(1000))) return fail(stop_);
+    }
+  }
+
+  int wait_for_first_grant() {
+    while (!node_.grants().has_grant()) {
+      if (!wait_once(std::chrono::milliseconds(1000))) return fail(stop_);
+    }
+    if (node_.grants().total_steps() != sc_.steps()) {
+      return fail("the supervisor runs " + std::to_string(node_.grants().total_steps()) + " steps, this scenario " +
+                  std::to_string(sc_.steps()));
+    }
+    return 0;
+  }
+
+  SpacecraftConfig spacecraft() const {
+    SpacecraftConfig c;
+    c.id = spec_.id;
+    c.mass_kg = spec_.mass_kg;
+    c.aero = spec_.aero;
+    c.q_body_to_lvlh = spec_.q_body_to_lvlh;
+    return c;
+  }
+
+  void publish_state() {
+    const StateVector s = model_->state();
+    const Quat q = model_->q_body_to_eci();
+    const Vec3 w = model_->omega_body_rad_s();
+    state_msg_.sat_id(spec_.id);
+    state_msg_.step(k_);
+    state_msg_.t_s(model_->t_s());
+    state_msg_.r_eci_m(dds::to_array(s.r_m));
+    state_msg_.v_eci_m_s(dds::to_array(s.v_m_s));
+    state_msg_.q_body_to_eci(dds::to_array(q));
+    state_msg_.omega_body_rad_s(dds::to_array(w));
+    state_msg_.mass_kg(spec_.mass_kg);
+    digest_.add(k_, state_msg_.t_s(), state_msg_.r_eci_m().data(), state_msg_.v_eci_m_s().data(),
+                state_msg_.q_body_to_eci().data(), state_msg_.omega_body_rad_s().data());
+    jitter_.inject();
+    state_writer_->write(&state_msg_);
+  }
+
+  void publish_progress(ProcessPhase phase, bool final_state) {
+    constellation::ProcessStatus st;
+    st.phase(phase);
+    st.step(k_);
+    st.t_s(model_->t_s());
+    st.wall_s(std::chrono::duration<double>(Clock::now() - start_).count());
+    st.rhs_evaluations(static_cast<unsigned long long>(model_->rhs_evaluations()));
+    if (final_state) {
+      st.r_eci_m(state_msg_.r_eci_m());
+      st.v_eci_m_s(state_msg_.v_eci_m_s());
+      st.q_body_to_eci(state_msg_.q_body_to_eci());
+      st.omega_body_rad_s(state_msg_.omega_body_rad_s());
+      st.state_digest(final_digest_);
+    }
+    node_.publish_status(st);
+    last_progress_ = Clock::now();
+  }
+
+  int step_loop() {
+    const std::uint64_t K = sc_.steps();
+    start_ = Clock::now();
+    last_progress_ = start_;
+    k_ = 0;
+    publish_state();
+    publish_progress(constellation::PROC_RUNNING, false);
+    while (k_ < K) {
+      auto it = samples_.find(k_);
+      if (it == samples_.end() || !node_.grants().granted(k_)) {
+        if (!wait_once(std::chrono::milliseconds(1000))) return fail(stop_);
+        continue;
+      }
+      const EnvironmentSampleData sample = dds::from_msg(it->second);
+      samples_.erase(it);
+      // Failures of step k would be applied here (wheel models arrive with attitude dynamics).
+      model_->advance(sample, static_cast<double>(k_ + 1) * sc_.step_s);
+      ++k_;
+      publish_state();
+      if (Clock::now() - last_progress_ > std::chrono::milliseconds(200)) {
+        publish_progress(constellation::PROC_RUNNING, false);
+      }
+    }
+    final_digest_ = digest_.finish();
+    publish_progress(constellation::PROC_FINISHED, true);
+    // Stay on the domain until the supervisor ends the run (it has then read the final status).
+    while (!node_.grants().finished()) {
+      if (!wait_once(std::chrono::milliseconds(1000))) {
+        if (exit_code_ == 128 + 15 || exit_code_ == 128 + 2) return exit_code_;
+        return fail(stop_);
+      }
+    }
+    return 0;
+  }
+
+  const Scenario& sc_;
+  const SatelliteSpec& spec_;
+  dds::ServiceNode node_;
+  PublishJitter jitter_;
+  fdds::DataWriter* state_writer_ = nullptr;
+  fdds::DataReader* sample_reader_ = nullptr;
+  fdds::DataReader* model_reader_ = nullptr;
+  fdds::WaitSet waitset_;
+  fdds::StatusCondition* sample_cond_ = nullptr;
+  fdds::StatusCondition* rc_cond_ = nullptr;
+  fdds::StatusCondition* model_cond_ = nullptr;
+  fdds::StatusCondition* writer_cond_ = nullptr;
+  std::map<std::uint64_t, constellation::EnvironmentSample> samples_;
+  EnvironmentConfig env_;
+  bool have_model_ = false;
+  std::unique_ptr<SatelliteOrbitModel> model_;
+  constellation::SatelliteState state_msg_;
+  StateDigest digest_;
+  Digest32 final_digest_{};
+  std::uint64_t k_ = 0;
+  Clock::time_point start_, last_progress_;
+  std::string stop_;
+  int exit_code_ = 0;
+};
+
+}  // namespace
+
+int run_satellite_service(const Scenario& sc, const SatelliteServiceOptions& opts) {
+  SatelliteService svc(sc, opts);
+  start_shutdown_watch([&svc](int) { svc.wake(); });
+  return svc.run();
+}
+
+}  // namespace cs

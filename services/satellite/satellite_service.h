@@ -1,0 +1,20 @@
+// The satellite process: owns one spacecraft's dynamics and steps it in lock-step (ARCHITECTURE.md "Time"):
+// publish state(t_k); wait on DDS conditions until it holds the environment sample of step k and a grant that
+// covers k; apply the failures of step k; integrate to t_{k+1}.
+#pragma once
+#include <string>
+
+#include "scenario/scenario.h"
+
+namespace cs {
+
+struct SatelliteServiceOptions {
+  std::string sat_id;
+  std::string run_id;
+  std::string scenario_digest;
+};
+
+// Returns the process exit code (0: the run finished; non-zero: why it did not).
+int run_satellite_service(const Scenario& sc, const SatelliteServiceOptions& opts);
+
+}  // namespace cs

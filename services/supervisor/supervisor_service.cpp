@@ -1,0 +1,264 @@
+// Supervisor: readiness barrier, grants (batch or paced), liveliness and status watch, end of run, summary.
+#include "supervisor_service.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+
+#include "ProcessStatusPubSubTypes.h"
+#include "RunControlPubSubTypes.h"
+#include "dds/qos_profiles.h"
+#include "dds/service_node.h"
+#include "dds/topic_names.h"
+#include "process/shutdown_signal.h"
+#include "run_summary.h"
+
+namespace cs {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+class SupervisorService {
+ public:
+  SupervisorService(const Scenario& sc, const SupervisorServiceOptions& o)
+      : sc_(sc), opts_(o), node_(sc, "supervisor", constellation::ROLE_SUPERVISOR, o.run_id, o.scenario_digest) {
+    auto& d = node_.dds();
+    const int n = static_cast<int>(sc.satellites.size()) + 16;
+    status_reader_ = d.reader(d.topic<constellation::ProcessStatusPubSubType>(dds::kProcessStatusTopic),
+                              dds::latched_reader_qos(false, n));
+    grant_writer_ = d.writer(d.topic<constellation::RunControlPubSubType>(dds::kRunControlTopic),
+                             dds::latched_writer_qos(true));
+    for (const auto& s : sc.satellites) expected_.insert(dds::satellite_process_name(s.id));
+    expected_.insert("environment");
+    waitset_.attach_condition(node_.wake());
+    auto& c = status_reader_->get_statuscondition();
+    c.set_enabled_statuses(fdds::StatusMask::data_available());
+    waitset_.attach_condition(c);
+  }
+
+  void wake() { node_.trigger_wake(); }
+
+  int run() {
+    launched_ = Clock::now();
+    node_.publish_status(constellation::PROC_STARTING, 0, 0, "");
+    if (!wait_ready()) return abort_run(stop_);
+    started_ = Clock::now();
+    outcome_.startup_wall_s = std::chrono::duration<double>(started_ - launched_).count();
+    std::cout << "supervisor: all " << expected_.size() << " processes ready after " << outcome_.startup_wall_s
+              << " s; running " << sc_.steps() << " steps" << std::endl;
+    const std::uint64_t K = sc_.steps();
+    const bool paced = sc_.run.realtime_factor > 0;
+    const std::uint64_t window = paced ? static_cast<std::uint64_t>(std::max(1, sc_.run.grant_window_steps)) : K;
+    std::uint64_t next_first = 0;
+    auto release_time = [&](std::uint64_t first) {
+      return started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                            static_cast<double>(first) * sc_.step_s / std::max(sc_.run.realtime_factor, 1e-9)));
+    };
+    auto last_report = Clock::now();
+    for (;;) {
+      while (next_first < K && (!paced || Clock::now() >= release_time(next_first))) {
+        const std::uint64_t last = std::min(K - 1, next_first + window - 1);
+        publish_grant(constellation::PHASE_RUNNING, next_first, last, "");
+        next_first = last + 1;
+      }
+      if (all_satellites_finished()) break;
+      auto timeout = std::chrono::milliseconds(500);
+      if (paced && next_first < K) {
+        auto until = release_time(next_first) - Clock::now();
+        timeout = std::clamp(std::chrono::duration_cast<std::chrono::milliseconds>(until),
+                             std::chrono::milliseconds(0), timeout);
+      }
+      if (!wait_once(timeout)) return abort_run(stop_);
+      if (Clock::now() - last_report > std::chrono::seconds(1)) {
+        report_progress();
+        last_report = Clock::now();
+      }
+    }
+    outcome_.wall_s = seconds_since(started_);
+    outcome_.status = "completed";
+    outcome_.steps_done = K;
+    outcome_.run_id = node_.run_id();
+    const std::string digest = write_run_summary(sc_, outcome_, opts_.out_dir);
+    publish_grant(constellation::PHASE_FINISHED, K, K, "completed");
+    const double speed = sc_.duration_s / std::max(outcome_.wall_s, 1e-9);
+    std::cout << "supervisor: finished " << K << " steps in " << outcome_.wall_s << " s wall (" << speed
+              << "x real time); state_digest " << digest << std::endl;
+    node_.publish_status(constellation::PROC_FINISHED, K, sc_.duration_s, digest);
+    wait_for_peers_to_leave();
+    return 0;
+  }
+
+ private:
+  void publish_grant(constellation::RunPhase phase, std::uint64_t first, std::uint64_t last,
+                     const std::string& reason) {
+    constellation::RunControl rc;
+    rc.run_id(node_.run_id());
+    rc.grant_number(grant_number_++);
+    rc.phase(phase);
+    rc.first_step(first);
+    rc.granted_through_step(last);
+    rc.total_steps(sc_.steps());
+    rc.step_s(sc_.step_s);
+    rc.reason(reason.substr(0, 255));
+    grant_writer_->write(&rc);
+  }
+
+  bool wait_once(std::chrono::milliseconds timeout) {
+    fdds::ConditionSeq active;
+    waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout.count() / 1000),
+                                                          static_cast<uint32_t>((timeout.count() % 1000) * 1000000)));
+    node_.clear_wake();
+    if (shutdown_requested()) {
+      stop_ = "supervisor stopped by signal " + std::to_string(shutdown_signal_number());
+      return false;
+    }
+    drain_status();
+    for (const auto& [name, st] : status_) {
+      if (st.phase() == constellation::PROC_FAILED) {
+        stop_ = name + " failed: " + st.detail().to_string();
+        return false;
+      }
+    }
+    for (const auto& p : node_.lost_peers()) {
+      if (expected_.count(p) && !finished(p)) {
+        stop_ = p + " lost: its participant disappeared (process dead or unreachable)";
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void drain_status() {
+    constellation::ProcessStatus st;
+    fdds::SampleInfo info;
+    while (status_reader_->take_next_sample(&st, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || st.run_id().to_string() != node_.run_id()) continue;
+      const std::string name = st.name().to_string();
+      if (!expected_.count(name)) continue;
+      if (st.scenario_digest().to_string() != node_.scenario_digest()) {
+        mismatch_ = name + " loaded a different scenario (fingerprint " + st.scenario_digest().to_string() +
+                    ", supervisor " + node_.scenario_digest() + ")";
+      }
+      status_[name] = st;
+      if (st.role() == constellation::ROLE_SATELLITE) {
+        outcome_.satellites[name.substr(std::string("satellite/").size())] = st;
+      }
+    }
+  }
+
+  bool finished(const std::string& name) const {
+    auto it = status_.find(name);
+    return it != status_.end() && it->second.phase() == constellation::PROC_FINISHED;
+  }
+
+  bool all_satellites_finished() const {
+    for (const auto& s : sc_.satellites) {
+      if (!finished(dds::satellite_process_name(s.id))) return false;
+    }
+    return true;
+  }
+
+  bool wait_ready() {
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(opts_.start_timeout_s));
+    for (;;) {
+      std::vector<std::string> missing;
+      for (const auto& p : expected_) {
+        auto it = status_.find(p);
+        if (it == status_.end() || it->second.phase() < constellation::PROC_READY) missing.push_back(p);
+      }
+      if (!mismatch_.empty()) {
+        stop_ = mismatch_;
+        return false;
+      }
+      fdds::PublicationMatchedStatus pm;
+      grant_writer_->get_publication_matched_status(pm);
+      if (missing.empty() && pm.current_count >= static_cast<int>(expected_.size())) return true;
+      if (Clock::now() > deadline) {
+        stop_ = "not every process became ready within " + std::to_string(static_cast<int>(opts_.start_timeout_s)) +
+                " s; missing:";
+        for (const auto& m : missing) stop_ += " " + m;
+        return false;
+      }
+      if (!wait_once(std::chrono::milliseconds(200))) return false;
+    }
+  }
+
+  void report_progress() {
+    std::uint64_t min_step = UINT64_MAX;
+    for (const auto& s : sc_.satellites) {
+      auto it = status_.find(dds::satellite_process_name(s.id));
+      min_step = std::min<std::uint64_t>(min_step, it == status_.end() ? 0 : it->second.step());
+    }
+    const double t = static_cast<double>(min_step) * sc_.step_s;
+    constellation::ProcessStatus st;
+    st.phase(constellation::PROC_RUNNING);
+    st.step(min_step);
+    st.t_s(t);
+    st.wall_s(seconds_since(started_));
+    node_.publish_status(st);
+    std::cout << "supervisor: t = " << t << " s of " << sc_.duration_s << " s, " << t / std::max(st.wall_s(), 1e-9)
+              << "x real time" << std::endl;
+  }
+
+  int abort_run(const std::string& why) {
+    std::cerr << "supervisor: aborting the run: " << why << std::endl;
+    publish_grant(constellation::PHASE_ABORTED, 0, 0, why);
+    node_.publish_status(constellation::PROC_FAILED, 0, 0, why);
+    outcome_.status = "aborted";
+    outcome_.reason = why;
+    outcome_.run_id = node_.run_id();
+    outcome_.wall_s = started_ == Clock::time_point{} ? 0 : seconds_since(started_);
+    try {
+      write_run_summary(sc_, outcome_, opts_.out_dir);
+    } catch (const std::exception& e) {
+      std::cerr << "supervisor: " << e.what() << std::endl;
+    }
+    return 1;
+  }
+
+  // Give the others the time to read the end of the run (they leave the domain when they have).
+  void wait_for_peers_to_leave() {
+    const auto deadline = Clock::now() + std::chrono::seconds(5);
+    while (Clock::now() < deadline) {
+      auto present = node_.present_peers();
+      bool any = std::any_of(present.begin(), present.end(), [&](const std::string& p) { return expected_.count(p); });
+      if (!any) return;
+      fdds::ConditionSeq active;
+      waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 200000000));
+      node_.clear_wake();
+      if (shutdown_requested()) return;
+    }
+  }
+
+  const Scenario& sc_;
+  SupervisorServiceOptions opts_;
+  dds::ServiceNode node_;
+  fdds::DataReader* status_reader_ = nullptr;
+  fdds::DataWriter* grant_writer_ = nullptr;
+  fdds::WaitSet waitset_;
+  std::set<std::string> expected_;
+  std::map<std::string, constellation::ProcessStatus> status_;
+  std::uint32_t grant_number_ = 0;
+  Clock::time_point launched_, started_;
+  RunOutcome outcome_;
+  std::string stop_, mismatch_;
+};
+
+}  // namespace
+
+int run_supervisor_service(const Scenario& sc, const SupervisorServiceOptions& opts) {
+  SupervisorService svc(sc, opts);
+  start_shutdown_watch([&svc](int) { svc.wake(); });
+  return svc.run();
+}
+
+}  // namespace cs

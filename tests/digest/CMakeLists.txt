@@ -1,0 +1,1 @@
+cs_unit_test(digest_tests cs_digest)

@@ -1,0 +1,1 @@
+cs_unit_test(math_tests cs_math)

@@ -1,0 +1,1 @@
+cs_unit_test(models_tests cs_models)

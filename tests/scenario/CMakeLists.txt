@@ -1,0 +1,1 @@
+cs_unit_test(scenario_tests cs_scenario)

@@ -1,0 +1,1 @@
+cs_unit_test(sim_tests cs_sim)
