@@ -21,11 +21,17 @@ fdds::DataWriterQos stream_writer_qos() {
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(30, 0);
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  q.resource_limits().max_samples = 4096;
-  q.resource_limits().max_instances = 64;
-  q.resource_limits().max_samples_per_instance = 4096;
+  // Keep-last with a deep history, not keep-all: a keep-all writer blocks once its history is full until
+  // acknowledgements arrive, and the environment writes from its reader's listener — the very thread that
+  // would process them. Every sample is pushed to the readers when written; the history only serves
+  // repairs, and no reader of a lock-step run is more than a few steps behind (kStreamDepth bounds it).
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = kStreamDepth;
+  q.resource_limits().max_instances = 16;
+  q.resource_limits().max_samples_per_instance = kStreamDepth;
+  q.resource_limits().max_samples = 16 * kStreamDepth;
   q.resource_limits().allocated_samples = 16;
+  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   no_data_sharing(q);
   return q;

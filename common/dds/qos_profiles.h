@@ -1,11 +1,14 @@
 // QoS of the run's topics (TOOLCHAIN.md §9: readers keep only 10 keys unless max_instances is set).
-//  - stream: per-step data, reliable, volatile, keep-all (never loses a sample; a full writer blocks).
+//  - stream: per-step data, reliable, volatile, deep keep-last writer history, keep-all readers.
 //  - latched: transient-local, reliable: late joiners get what was published (grants, model, status).
 #pragma once
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 namespace cs::dds {
+
+// Samples a stream writer keeps for repairs per instance (steps a reader may lag behind and still be repaired).
+inline constexpr int kStreamDepth = 1000;
 
 eprosima::fastdds::dds::DataWriterQos stream_writer_qos();
 eprosima::fastdds::dds::DataReaderQos stream_reader_qos(int max_instances);

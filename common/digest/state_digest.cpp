@@ -1,5 +1,4 @@
-// Run state digest: SHA-256 (OpenSSL EVP) over little-endian IEEE-754 records of every satellite's state per step,
-// and the run digest over (id, 0x00, digest) in ascending id byte order — canonical format of state_digest.h.
+// Run state digest: SHA-256 (OpenSSL EVP) of canonical little-endian state records — see state_digest.h.
 #include "digest/state_digest.h"
 
 #include <openssl/evp.h>
@@ -71,8 +70,8 @@ StateDigest::~StateDigest() = default;
 StateDigest::StateDigest(StateDigest&&) noexcept = default;
 StateDigest& StateDigest::operator=(StateDigest&&) noexcept = default;
 
-void StateDigest::add(std::uint64_t step, double t_s, const double r[3], const double v[3], const double q_wxyz[4],
-                      const double omega[3]) {
+void StateDigest::add(std::uint64_t step, double t_s, const double r[3], const double v[3],
+                      const double q_wxyz[4], const double omega[3]) {
   if (!impl_ || impl_->finished) throw std::logic_error("StateDigest::add after finish()");
   std::uint8_t rec[kRecordBytes];
   std::uint8_t* p = rec;

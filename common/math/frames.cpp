@@ -1,10 +1,10 @@
-// LVLH frame and relative state of a deputy w.r.t. a chief — MODELS.md §1–2, [AERO] eq. 23 (transport-theorem sign).
+// LVLH frame and deputy relative state — MODELS.md §1–2, [AERO] eq. 23 with the transport-theorem "−ω×".
 #include "math/frames.h"
 
 namespace cs {
 
 Mat3 eci_to_lvlh(const Vec3& r_chief_eci, const Vec3& v_chief_eci) {
-  const Vec3 z = r_chief_eci.normalized();                    // radial outward
+  const Vec3 z = r_chief_eci.normalized();                     // radial outward
   const Vec3 y = r_chief_eci.cross(v_chief_eci).normalized();  // orbit normal (angular momentum)
   const Vec3 x = y.cross(z);                                   // along-track for a circular orbit
   Mat3 g;

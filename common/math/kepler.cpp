@@ -1,5 +1,4 @@
-// Keplerian elements <-> ECI state and the closed-form two-body propagation (Kepler's equation in the eccentric-
-// anomaly difference with Lagrange f, g coefficients; Vallado, Fundamentals of Astrodynamics, Alg. 8-10 / §2.3).
+// Kepler elements <-> ECI; two-body propagation by Kepler's equation in ΔE with Lagrange f, g (Vallado §2.3).
 #include "math/kepler.h"
 
 #include <cmath>
@@ -16,8 +15,8 @@ double wrap_two_pi(double x) {
   return y;
 }
 
-// Rotation from the perifocal frame (P toward periapsis, Q 90° ahead in the orbit, W the orbit normal) to ECI:
-// R3(−Ω) R1(−i) R3(−ω).
+// Rotation from the perifocal frame (P toward periapsis, Q 90° ahead in the orbit, W the orbit normal) to
+// ECI: R3(−Ω) R1(−i) R3(−ω).
 Mat3 perifocal_to_eci(double raan, double inc, double argp) {
   const double co = std::cos(raan), so = std::sin(raan);
   const double ci = std::cos(inc), si = std::sin(inc);
@@ -32,7 +31,8 @@ Mat3 perifocal_to_eci(double raan, double inc, double argp) {
 }  // namespace
 
 StateVector elements_to_eci(const KeplerElements& el, double mu) {
-  if (!(el.a_m > 0) || !(el.e >= 0 && el.e < 1)) throw std::invalid_argument("elements_to_eci: need a > 0, 0 <= e < 1");
+  if (!(el.a_m > 0) || !(el.e >= 0 && el.e < 1))
+    throw std::invalid_argument("elements_to_eci: need a > 0, 0 <= e < 1");
   const double p = el.a_m * (1 - el.e * el.e);
   const double cn = std::cos(el.true_anomaly_rad), sn = std::sin(el.true_anomaly_rad);
   const double r = p / (1 + el.e * cn);
@@ -95,13 +95,16 @@ StateVector kepler_propagate(const StateVector& s0, double dt, double mu) {
   // Mean anomaly difference reduced to [−π, π]; f, g are periodic in ΔE.
   const double m_full = n * dt;
   const double m = m_full - kTwoPi * std::nearbyint(m_full / kTwoPi);
-  // Kepler's equation in x = ΔE: x + e sinE0 (1 − cos x) − e cosE0 sin x = M. Its derivative is r/a > 0 and the root
-  // lies in [M − 2, M + 2]: Newton with a bisection safeguard.
+  // Kepler's equation in x = ΔE: x + e sinE0 (1 − cos x) − e cosE0 sin x = M. Its derivative is r/a > 0 and
+  // the root lies in [M − 2, M + 2]: Newton with a bisection safeguard.
   double lo = m - 2.0, hi = m + 2.0, x = m;
   for (int it = 0; it < 100; ++it) {
     const double sx = std::sin(x), cx = std::cos(x);
     const double f = x + esin_e0 * (1.0 - cx) - ecos_e0 * sx - m;
-    if (f > 0) hi = x; else lo = x;
+    if (f > 0)
+      hi = x;
+    else
+      lo = x;
     const double fp = 1.0 + esin_e0 * sx - ecos_e0 * cx;
     double xn = x - f / fp;
     if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);

@@ -1,5 +1,4 @@
-// Calendar epochs and Earth rotation: ISO-8601 UTC parsing, Julian date (Fliegel & Van Flandern 1968), GMST of
-// IAU 1982 (Vallado, Fundamentals of Astrodynamics, eq. 3-47) — MODELS.md §1.
+// ISO-8601 UTC parsing, Julian date (Fliegel–Van Flandern), GMST IAU 1982 (Vallado eq. 3-47) — MODELS.md §1.
 #include "math/time_scales.h"
 
 #include <cctype>
@@ -50,8 +49,9 @@ std::optional<double> parse_iso8601_utc_to_jd(const std::string& text) {
     if (text[pos] != 'T' && text[pos] != 't' && text[pos] != ' ') return std::nullopt;
     ++pos;
     int isec = 0;
-    if (!read_digits(text, &pos, 2, &hour) || !expect(text, &pos, ':') || !read_digits(text, &pos, 2, &minute) ||
-        !expect(text, &pos, ':') || !read_digits(text, &pos, 2, &isec)) {
+    if (!read_digits(text, &pos, 2, &hour) || !expect(text, &pos, ':') ||
+        !read_digits(text, &pos, 2, &minute) || !expect(text, &pos, ':') ||
+        !read_digits(text, &pos, 2, &isec)) {
       return std::nullopt;
     }
     second = isec;
@@ -78,17 +78,17 @@ double julian_date(int year, int month, int day, int hour, int minute, double se
   // Julian day number at noon (Gregorian calendar), integer arithmetic.
   const long y = year, m = month, d = day;
   const long a = (m - 14) / 12;  // −1 for Jan/Feb, else 0 (truncating division)
-  const long jdn =
-      (1461 * (y + 4800 + a)) / 4 + (367 * (m - 2 - 12 * a)) / 12 - (3 * ((y + 4900 + a) / 100)) / 4 + d - 32075;
+  const long jdn = (1461 * (y + 4800 + a)) / 4 + (367 * (m - 2 - 12 * a)) / 12 -
+                   (3 * ((y + 4900 + a) / 100)) / 4 + d - 32075;
   const double day_fraction = (hour * 3600.0 + minute * 60.0 + second) / 86400.0;
   return static_cast<double>(jdn) - 0.5 + day_fraction;
 }
 
 double gmst_rad(double jd_ut1) {
-  // GMST(s) = 67310.54841 + (876600 h + 8640184.812866 s) T + 0.093104 T² − 6.2e-6 T³, T = (JD − 2451545)/36525.
-  // The 876600 h · T term equals 86400 s · (JD − 2451545): it is split into the whole days since the preceding
-  // 0h UT1 (≡ 43200 s mod 86400, as JD0 − 2451545 is an integer + 0.5) plus the seconds of the day, so that the
-  // large multiple of 86400 s never costs precision.
+  // GMST(s) = 67310.54841 + (876600 h + 8640184.812866 s) T + 0.093104 T² − 6.2e-6 T³, T = (JD −
+  // 2451545)/36525. The 876600 h · T term equals 86400 s · (JD − 2451545): it is split into the whole days
+  // since the preceding 0h UT1 (≡ 43200 s mod 86400, as JD0 − 2451545 is an integer + 0.5) plus the seconds
+  // of the day, so that the large multiple of 86400 s never costs precision.
   const double jd0 = std::floor(jd_ut1 - 0.5) + 0.5;  // preceding 0h UT1
   const double sec_of_day = (jd_ut1 - jd0) * 86400.0;
   const double t = (jd_ut1 - 2451545.0) / 36525.0;

@@ -1,5 +1,4 @@
-// Aerodynamic acceleration of flat plates + body drag — MODELS.md §4, [AERO] eq. 5 (per plate) and eq. 6–8
-// (the plate's LVLH force k·(p(θ), g(θ) cos φ, g(θ) sin φ) for e_v along x).
+// Plate + body aerodynamic acceleration — MODELS.md §4, [AERO] eq. 5 (per plate) and eq. 8 (p(θ), g(θ)).
 #include "models/aero_plates.h"
 
 #include <cmath>

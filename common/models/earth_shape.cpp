@@ -1,5 +1,4 @@
-// Earth rotation about Z (ECI -> ECEF = R3(θ)) and height above the WGS-84 ellipsoid (fixed-point iteration on the
-// geodetic latitude, h = p cosφ + z sinφ − a √(1 − e² sin²φ); Vallado, Fundamentals of Astrodynamics, Alg. 12).
+// ECI->ECEF rotation R3(θ) and WGS-84 geodetic height h = p cosφ + z sinφ − a√(1 − e² sin²φ) — MODELS.md §11.
 #include "models/earth_shape.h"
 
 #include <cmath>
@@ -23,8 +22,9 @@ double geodetic_altitude_m(const Vec3& r_m) {
   const double z = r_m.z();
   const double p = std::hypot(r_m.x(), r_m.y());
   if (p < 1e-9) return std::abs(z) - kWgs84B;  // on the axis
-  // φ_{k+1} = atan2(z + e² N(φ_k) sin φ_k, p); the error contracts by ≈ e² N/(N + h) < 0.0067 per iteration, so six
-  // iterations from the geocentric-corrected start reach rounding for any point outside a few km of the centre.
+  // φ_{k+1} = atan2(z + e² N(φ_k) sin φ_k, p); the error contracts by ≈ e² N/(N + h) < 0.0067 per iteration,
+  // so six iterations from the geocentric-corrected start reach rounding for any point outside a few km of
+  // the centre.
   double phi = std::atan2(z, p * (1.0 - kWgs84E2));
   for (int k = 0; k < 6; ++k) {
     const double s = std::sin(phi);

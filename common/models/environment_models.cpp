@@ -1,5 +1,4 @@
-// Per-satellite environment sample at t_k: exponential/constant density at the geodetic altitude, tilted-dipole B in
-// ECI, Sun direction (Astronomical Almanac) and cylindrical eclipse — MODELS.md §11, ARCHITECTURE.md "Coupling".
+// Per-satellite environment sample at t_k (density, dipole B, Sun, eclipse) — MODELS.md §11, ARCHITECTURE.md.
 #include "models/environment_models.h"
 
 #include "models/sun_model.h"

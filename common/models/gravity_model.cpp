@@ -1,5 +1,4 @@
-// Central gravity + J2 — MODELS.md §2 ([AERO] §3.3): a = −μR/|R|³ + δ/|R|⁵ (5Z²/|R|² − 1) R − 2δ/|R|⁵ (0, 0, Z),
-// δ = 3/2 J2 μ R_E²; secular nodal drift Ω̇ = −3/2 n J2 (R_E/p)² cos i.
+// Central + J2 gravity a_J2 = δ/R⁵ (5Z²/R² − 1) R − 2δ/R⁵ (0,0,Z) — MODELS.md §2 ([AERO] §3.3); nodal drift.
 #include "models/gravity_model.h"
 
 #include <cmath>

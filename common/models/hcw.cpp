@@ -1,5 +1,4 @@
-// Hill–Clohessy–Wiltshire free motion — MODELS.md §3, [AERO] eq. 2: x = −3c1ωt + 2c2 cos ωt − 2c3 sin ωt + c4,
-// y = c5 sin ωt + c6 cos ωt, z = 2c1 + c2 sin ωt + c3 cos ωt; its inverse at t = 0.
+// Hill–Clohessy–Wiltshire free motion and its constants — MODELS.md §3, [AERO] eq. 2 (r0, v0 as corrected).
 #include "models/hcw.h"
 
 #include <cmath>
@@ -11,8 +10,8 @@ RelativeState hcw_state(const HcwConstants& c, double w, double t) {
   RelativeState st;
   st.r_lvlh_m = Vec3(-3.0 * c[0] * w * t + 2.0 * c[1] * co - 2.0 * c[2] * s + c[3], c[4] * s + c[5] * co,
                      2.0 * c[0] + c[1] * s + c[2] * co);
-  st.v_lvlh_m_s = Vec3(-3.0 * c[0] * w - 2.0 * c[1] * w * s - 2.0 * c[2] * w * co, c[4] * w * co - c[5] * w * s,
-                       c[1] * w * co - c[2] * w * s);
+  st.v_lvlh_m_s = Vec3(-3.0 * c[0] * w - 2.0 * c[1] * w * s - 2.0 * c[2] * w * co,
+                       c[4] * w * co - c[5] * w * s, c[1] * w * co - c[2] * w * s);
   return st;
 }
 

@@ -1,11 +1,15 @@
-// Geomagnetic dipole from the degree-1 Gauss coefficients: V = a (a/r)² [g10 cosθ + (g11 cosφ + h11 sinφ) sinθ]
-// = a³ (m·r)/r³ with m = (g11, h11, g10), so B = −∇V = a³ [3 (m·r) r − r² m] / r⁵ (ECEF) — MODELS.md §11.
+// Tilted-dipole field B = −∇V, V = a (a/r)² [g10 cosθ + (g11 cosφ + h11 sinφ) sinθ] — MODELS.md §11.
 #include "models/magnetic_field.h"
+
+#include <cmath>
 
 #include "models/earth_shape.h"
 
 namespace cs {
 
+// With x = r sinθ cosφ, y = r sinθ sinφ, z = r cosθ the degree-1 potential is V = a³ (m·r)/r³ for m = (g11,
+// h11, g10), so B = −∇V = a³ [3 (m·r) r − r² m] / r⁵: exactly the degree-1 spherical-harmonic field (a
+// centred, tilted dipole).
 Vec3 dipole_field_ecef(const DipoleField& d, const Vec3& r) {
   const Vec3 m(d.g11_nT * 1e-9, d.h11_nT * 1e-9, d.g10_nT * 1e-9);  // tesla
   const double r2 = r.squaredNorm();

@@ -1,5 +1,4 @@
-// ECI translational dynamics R̈ = a(t, R, Ṙ) as y = (R, Ṙ) integrated by SUNDIALS ARKStep, explicit tables only
-// (MODELS.md §2; TOOLCHAIN.md §6: ARKStep, not 6.4.1's ERKStep, whose FSAL detection breaks Verner and Fehlberg).
+// ECI orbit integration y = (R, Ṙ) with SUNDIALS ARKStep explicit RK — MODELS.md §2, TOOLCHAIN.md §6.
 #include "models/orbit_propagator.h"
 
 #include <arkode/arkode_arkstep.h>
@@ -12,19 +11,20 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace cs {
 namespace {
 
-void check_flag(int flag, const char* what) {
+void check_flag(int flag, const char* what, const std::string& detail = std::string()) {
   if (flag >= 0) return;
   std::string name = "?";
   if (char* n = ARKStepGetReturnFlagName(flag)) {
     name = n;
     std::free(n);
   }
-  throw std::runtime_error(std::string("OrbitPropagator: ") + what + " failed with flag " + std::to_string(flag) +
-                           " (" + name + ")");
+  throw std::runtime_error(std::string("OrbitPropagator: ") + what + " failed with flag " +
+                           std::to_string(flag) + " (" + name + ")" + (detail.empty() ? "" : ": " + detail));
 }
 
 ARKODE_ERKTableID table_id(IntegratorSettings::Method m) {
@@ -65,6 +65,14 @@ struct OrbitPropagator::Impl {
   long rhs_evals = 0;
   long steps = 0;
   std::exception_ptr rhs_error;
+  std::string last_message;  // ARKODE's last error message, appended to the exception
+
+  // ARKODE reports errors here instead of on stderr; the message goes into the exception that follows.
+  static void on_error(int /*code*/, const char* module, const char* function, char* msg, void* user_data) {
+    auto* self = static_cast<Impl*>(user_data);
+    self->last_message =
+        std::string(module ? module : "") + "::" + (function ? function : "") + ": " + (msg ? msg : "");
+  }
 
   ~Impl() {
     if (mem) ARKStepFree(&mem);
@@ -114,7 +122,8 @@ OrbitPropagator::OrbitPropagator(const IntegratorSettings& settings, double t0_s
   m.settings = settings;
   m.accel = std::move(accel);
   m.t = t0_s;
-  if (SUNContext_Create(nullptr, &m.ctx) != 0) throw std::runtime_error("OrbitPropagator: SUNContext_Create failed");
+  if (SUNContext_Create(nullptr, &m.ctx) != 0)
+    throw std::runtime_error("OrbitPropagator: SUNContext_Create failed");
   m.y = N_VNew_Serial(6, m.ctx);
   m.atol = N_VNew_Serial(6, m.ctx);
   if (!m.y || !m.atol) throw std::runtime_error("OrbitPropagator: N_VNew_Serial failed");
@@ -128,6 +137,7 @@ OrbitPropagator::OrbitPropagator(const IntegratorSettings& settings, double t0_s
   m.mem = ARKStepCreate(&Impl::rhs, nullptr, t0_s, m.y, m.ctx);
   if (!m.mem) throw std::runtime_error("OrbitPropagator: ARKStepCreate failed");
   check_flag(ARKStepSetUserData(m.mem, &m), "ARKStepSetUserData");
+  check_flag(ARKStepSetErrHandlerFn(m.mem, &Impl::on_error, &m), "ARKStepSetErrHandlerFn");
   ARKodeButcherTable b = ARKodeButcherTable_LoadERK(table_id(settings.method));
   if (!b) throw std::runtime_error("OrbitPropagator: ARKodeButcherTable_LoadERK failed");
   const int flag = ARKStepSetTables(m.mem, b->q, b->p, nullptr, b);  // copies the table
@@ -136,8 +146,8 @@ OrbitPropagator::OrbitPropagator(const IntegratorSettings& settings, double t0_s
   check_flag(ARKStepSVtolerances(m.mem, settings.rtol, m.atol), "ARKStepSVtolerances");
   check_flag(ARKStepSetMaxNumSteps(m.mem, 100000000L), "ARKStepSetMaxNumSteps");
   if (settings.max_step_s > 0) check_flag(ARKStepSetMaxStep(m.mem, settings.max_step_s), "ARKStepSetMaxStep");
-  // Output is only ever taken at the stop time, never interpolated; the Lagrange interpolant needs no extra RHS
-  // evaluation at the end of each step (the Hermite one does for these non-FSAL tables).
+  // Output is only ever taken at the stop time, never interpolated; the Lagrange interpolant needs no extra
+  // RHS evaluation at the end of each step (the Hermite one does for these non-FSAL tables).
   check_flag(ARKStepSetInterpolantType(m.mem, ARK_INTERP_LAGRANGE), "ARKStepSetInterpolantType");
 }
 
@@ -150,8 +160,8 @@ void OrbitPropagator::advance_to(double t_s) {
     throw std::invalid_argument("OrbitPropagator::advance_to: t = " + std::to_string(t_s) +
                                 " is before the current time " + std::to_string(m.t));
   }
-  // Restart at the current state so that inputs held by the acceleration function may change between calls; start
-  // with the step the controller proposed last time (no step-size estimation after the first call).
+  // Restart at the current state so that inputs held by the acceleration function may change between calls;
+  // start with the step the controller proposed last time (no step-size estimation after the first call).
   check_flag(ARKStepReset(m.mem, m.t, m.y), "ARKStepReset");
   const double h0 = m.h_next > 0 ? std::min(m.h_next, t_s - m.t) : 0.0;
   check_flag(ARKStepSetInitStep(m.mem, h0), "ARKStepSetInitStep");
@@ -168,7 +178,7 @@ void OrbitPropagator::advance_to(double t_s) {
     if (flag < 0) {
       std::copy(backup, backup + 6, d);  // leave the propagator at its last good state
       if (m.rhs_error) std::rethrow_exception(m.rhs_error);
-      check_flag(flag, "ARKStepEvolve");
+      check_flag(flag, "ARKStepEvolve", m.last_message);
     }
     if (flag == ARK_TSTOP_RETURN || tret >= t_s) break;
   }

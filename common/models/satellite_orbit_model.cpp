@@ -1,18 +1,18 @@
-// One satellite's translational motion for the lock-step run: central + J2 gravity evaluated continuously, the
-// environment sample of t_k held over the step with ρ(h) = ρ_k exp(−(h − h_k)/H_k), [AERO] eq. 5 plate forces with
-// the attitude held in LVLH — MODELS.md §2, §4; ARCHITECTURE.md "Coupling".
+// One satellite's lock-step orbit: J2 gravity + drag with ρ = ρ_k exp(−(h − h_k)/H_k) — MODELS.md §2, §4.
 #include "models/satellite_orbit_model.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 
 #include "math/frames.h"
 
 namespace cs {
 namespace {
 
-// The model whose advance() is running on this thread. The integrator's acceleration function reads its inputs
-// through this pointer rather than a captured `this`, so that a SatelliteOrbitModel stays valid when moved (the
-// class is implicitly movable, e.g. inside a std::vector).
+// The model whose advance() is running on this thread. The integrator's acceleration function reads its
+// inputs through this pointer rather than a captured `this`, so that a SatelliteOrbitModel stays valid when
+// moved (the class is implicitly movable, e.g. inside a std::vector).
 thread_local const SatelliteOrbitModel* tl_active = nullptr;
 
 class ActiveGuard {
@@ -29,19 +29,22 @@ class ActiveGuard {
 }  // namespace
 
 SatelliteOrbitModel::SatelliteOrbitModel(const SpacecraftConfig& sc, const EnvironmentConfig& env,
-                                         const IntegratorSettings& integ, double t0_s, const StateVector& s0_eci)
+                                         const IntegratorSettings& integ, double t0_s,
+                                         const StateVector& s0_eci)
     : sc_(sc), env_(env) {
   sc_.q_body_to_lvlh.normalize();
   // A lambda in a member function has the class's access to held_ and continuous_ of the active model.
   AccelerationFn accel = [](double /*t*/, const Vec3& r, const Vec3& v) -> Vec3 {
     const SatelliteOrbitModel* self = tl_active;
+    if (self == nullptr) throw std::logic_error("SatelliteOrbitModel: integrator called outside advance()");
     double rho = 0;
     if (self->continuous_) {
       rho = self->continuous_->density_at(r).density_kg_m3;
     } else {
       rho = self->held_.density_kg_m3;
       const double h_scale = self->held_.density_scale_height_m;
-      if (rho > 0 && h_scale > 0) rho *= std::exp(-(geodetic_altitude_m(r) - self->held_.altitude_m) / h_scale);
+      if (rho > 0 && h_scale > 0)
+        rho *= std::exp(-(geodetic_altitude_m(r) - self->held_.altitude_m) / h_scale);
     }
     return self->acceleration(r, v, rho);
   };
@@ -70,8 +73,7 @@ void SatelliteOrbitModel::advance_continuous(const EnvironmentModels& env, doubl
 Vec3 SatelliteOrbitModel::acceleration(const Vec3& r, const Vec3& v, double density_kg_m3) const {
   Vec3 a = gravity_accel_eci(env_.gravity, r);
   if (density_kg_m3 > 0 && (!sc_.aero.plates.empty() || sc_.aero.body_area_m2 > 0)) {
-    const Vec3 v_rel =
-        env_.atmosphere.corotating ? Vec3(v - Vec3(0, 0, env_.earth.rate_rad_s).cross(r)) : v;
+    const Vec3 v_rel = env_.atmosphere.corotating ? Vec3(v - Vec3(0, 0, env_.earth.rate_rad_s).cross(r)) : v;
     const Mat3 body_to_eci = eci_to_lvlh(r, v).transpose() * sc_.q_body_to_lvlh.toRotationMatrix();
     a += aero_accel_eci(sc_.aero, sc_.mass_kg, density_kg_m3, v_rel, body_to_eci);
   }

@@ -1,5 +1,4 @@
-// Sun direction by the low-precision solar coordinates of the Astronomical Almanac (section C, ~0.01°: mean
-// longitude, mean anomaly, ecliptic longitude, obliquity) and the cylindrical Earth-shadow test — MODELS.md §11.
+// Sun direction (Astronomical Almanac low-precision formula) and cylindrical Earth shadow — MODELS.md §11.
 #include "models/sun_model.h"
 
 #include <cmath>
@@ -9,10 +8,11 @@ namespace cs {
 Vec3 sun_direction_eci(double jd) {
   constexpr double kDeg = 0.017453292519943295769236907684886;
   const double n = jd - 2451545.0;
-  const double l_deg = 280.460 + 0.9856474 * n;  // mean longitude (aberration included)
+  const double l_deg = 280.460 + 0.9856474 * n;       // mean longitude (aberration included)
   const double g = (357.528 + 0.9856003 * n) * kDeg;  // mean anomaly
-  const double lambda = (l_deg + 1.915 * std::sin(g) + 0.020 * std::sin(2.0 * g)) * kDeg;  // ecliptic longitude
-  const double eps = (23.439 - 0.0000004 * n) * kDeg;  // obliquity of the ecliptic
+  const double lambda =
+      (l_deg + 1.915 * std::sin(g) + 0.020 * std::sin(2.0 * g)) * kDeg;  // ecliptic longitude
+  const double eps = (23.439 - 0.0000004 * n) * kDeg;                    // obliquity of the ecliptic
   const double cl = std::cos(lambda), sl = std::sin(lambda);
   return Vec3(cl, std::cos(eps) * sl, std::sin(eps) * sl).normalized();
 }

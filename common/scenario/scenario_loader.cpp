@@ -1,14 +1,16 @@
-// Loads and validates a scenario YAML (docs/scenario-reference.md) into cs::Scenario and resolves initial states.
+// Loads and validates scenario YAML (docs/scenario-reference.md) into cs::Scenario; resolves initial states.
 #include "scenario/scenario_loader.h"
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <utility>
@@ -41,6 +43,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kCircularTolerance = 1e-9;  // e, |r·v|/(|r||v|) and |v|²r/μ − 1 of an HCW chief
 constexpr double kMultipleTolerance = 1e-9;  // duration_s / step_s, relative
+constexpr double kMaxSteps = 1e12;
 constexpr const char* kCommandLine = "command line";
 
 const std::vector<std::string> kTransportNames = {"shm", "udp-localhost", "udp"};
@@ -49,18 +52,22 @@ const Transport kTransports[] = {Transport::kShm, Transport::kUdpLocalhost, Tran
 // Error unless duration is a whole number (>= 1) of steps within kMultipleTolerance relative.
 std::optional<std::string> multiple_problem(double duration_s, double step_s) {
   const double n = std::round(duration_s / step_s);
+  if (n > kMaxSteps) {
+    return "gives " + format_number(n) + " steps of step_s = " + format_number(step_s) +
+           " s; at most 1e12 are allowed";
+  }
   if (n >= 1 && std::abs(duration_s - n * step_s) <= kMultipleTolerance * duration_s) return std::nullopt;
   char steps[32];
   std::snprintf(steps, sizeof steps, "%.10g", duration_s / step_s);
-  return "must be a whole multiple of step_s = " + format_number(step_s) + " s, got " + format_number(duration_s) +
-         " s = " + steps + " steps";
+  return "must be a whole multiple of step_s = " + format_number(step_s) + " s, got " +
+         format_number(duration_s) + " s = " + steps + " steps";
 }
 
 bool valid_id(const std::string& id) {
   if (id.empty() || id.size() > 32) return false;
   for (const char ch : id) {
-    const bool ok = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_' ||
-                    ch == '-';
+    const bool ok = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
+                    ch == '_' || ch == '-';
     if (!ok) return false;
   }
   return true;
@@ -70,10 +77,9 @@ Vec3 vec3(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
 
 // Where each satellite's orbit was written, for the cross-checks that run after all satellites are read.
 struct SatelliteSource {
-  std::string path;                     // satellites[i]
-  std::optional<Value> id;              // the id's value
-  std::optional<Value> chief;           // orbit.hcw.chief, for hcw placements
-  std::optional<Value> eccentricity;    // orbit.elements.e when given
+  std::string path;            // satellites[i]
+  std::optional<Value> id;     // the id's value
+  std::optional<Value> chief;  // orbit.hcw.chief, for hcw placements
 };
 
 class Loader {
@@ -103,8 +109,8 @@ class Loader {
 
  private:
   void read_root(const Value& root) {
-    const Map m = root.map({"name", "epoch", "step_s", "duration_s", "constants", "environment", "integrator", "run",
-                            "satellites"});
+    const Map m = root.map({"name", "epoch", "step_s", "duration_s", "constants", "environment", "integrator",
+                            "run", "satellites"});
     sc_.source_path = file_;
     sc_.name = m.require("name").string();
 
@@ -136,7 +142,8 @@ class Loader {
     if (const auto x = m.get("mu_m3_s2")) g.mu_m3_s2 = x->number(Range::positive());
     if (const auto x = m.get("j2")) g.j2 = x->number(Range::half_open(0, 1));
     if (const auto x = m.get("r_e_m")) g.r_e_m = x->number(Range::positive());
-    if (const auto x = m.get("earth_rotation_rad_s")) sc_.environment.earth.rate_rad_s = x->number(Range::at_least(0));
+    if (const auto x = m.get("earth_rotation_rad_s"))
+      sc_.environment.earth.rate_rad_s = x->number(Range::at_least(0));
     if (const auto x = m.get("mean_earth_radius_m")) sc_.mean_earth_radius_m = x->number(Range::positive());
   }
 
@@ -150,7 +157,8 @@ class Loader {
     if (const auto a = m.get("atmosphere")) {
       const Map am = a->map({"model", "density_kg_m3", "corotating"});
       if (const auto x = am.get("model")) {
-        const AtmosphereKind kinds[] = {AtmosphereKind::kNone, AtmosphereKind::kConstant, AtmosphereKind::kExponential};
+        const AtmosphereKind kinds[] = {AtmosphereKind::kNone, AtmosphereKind::kConstant,
+                                        AtmosphereKind::kExponential};
         env.atmosphere.kind = kinds[x->choice({"none", "constant", "exponential"})];
       }
       if (const auto x = am.get("density_kg_m3")) {
@@ -204,7 +212,8 @@ class Loader {
   }
 
   void read_run(const Value& v) {
-    const Map m = v.map({"domain_id", "transport", "realtime", "grant_window_steps", "seed", "debug_publish_jitter_us"});
+    const Map m = v.map(
+        {"domain_id", "transport", "realtime", "grant_window_steps", "seed", "debug_publish_jitter_us"});
     RunOptions& r = sc_.run;
     if (const auto x = m.get("domain_id")) r.domain_id = static_cast<int>(x->integer(0, 232));
     if (const auto x = m.get("transport")) r.transport = kTransports[x->choice(kTransportNames)];
@@ -219,12 +228,13 @@ class Loader {
   }
 
   void read_satellites(const Value& v) {
-    if (!v.node().IsSequence()) v.fail("expected a list of satellites (lines starting with '- '), got " + v.found());
+    if (!v.node().IsSequence())
+      v.fail("expected a list of satellites (lines starting with '- '), got " + v.found());
     const std::vector<Value> items = v.list();
     if (items.empty()) v.fail("expected at least one satellite, got an empty list");
     std::map<std::string, std::size_t> index_of;
     for (std::size_t i = 0; i < items.size(); ++i) {
-      sources_.push_back(SatelliteSource{items[i].path(), std::nullopt, std::nullopt, std::nullopt});
+      sources_.push_back(SatelliteSource{items[i].path(), std::nullopt, std::nullopt});
       SatelliteSpec sat = read_satellite(items[i], sources_.back());
       const auto [it, inserted] = index_of.emplace(sat.id, i);
       if (!inserted) {
@@ -280,8 +290,10 @@ class Loader {
                                   "' is already given)");
     }
     if (const auto x = m.get("euler_lvlh_deg")) {
-      const std::vector<double> a = x->numbers(3);  // roll, pitch, yaw: body->LVLH = Rz(yaw) Ry(pitch) Rx(roll)
-      const Quat q = Eigen::AngleAxisd(a[2] * kDeg, Vec3::UnitZ()) * Eigen::AngleAxisd(a[1] * kDeg, Vec3::UnitY()) *
+      // [roll, pitch, yaw], the 3-2-1 (z-y-x) sequence: body -> LVLH = Rz(yaw) Ry(pitch) Rx(roll).
+      const std::vector<double> a = x->numbers(3);
+      const Quat q = Eigen::AngleAxisd(a[2] * kDeg, Vec3::UnitZ()) *
+                     Eigen::AngleAxisd(a[1] * kDeg, Vec3::UnitY()) *
                      Eigen::AngleAxisd(a[0] * kDeg, Vec3::UnitX());
       return q.normalized();
     }
@@ -304,7 +316,7 @@ class Loader {
     }
     if (const auto x = m.get("elements")) {
       orbit.kind = InitialOrbit::Kind::kElements;
-      read_elements(*x, orbit.elements, src);
+      read_elements(*x, orbit.elements);
     } else if (const auto x = m.get("eci")) {
       orbit.kind = InitialOrbit::Kind::kEci;
       const Map em = x->map({"r_m", "v_m_s"});
@@ -325,11 +337,12 @@ class Loader {
     }
   }
 
-  void read_elements(const Value& v, KeplerElements& el, SatelliteSource& src) {
+  void read_elements(const Value& v, KeplerElements& el) {
     const Map m = v.map({"a_m", "altitude_m", "e", "i_deg", "raan_deg", "argp_deg", "true_anomaly_deg"});
     const std::vector<std::string> size_keys = m.present({"a_m", "altitude_m"});
     if (size_keys.empty()) {
-      v.fail("missing the orbit size: give a_m (semi-major axis) or altitude_m (above the mean Earth radius)");
+      v.fail(
+          "missing the orbit size: give a_m (semi-major axis) or altitude_m (above the mean Earth radius)");
     }
     if (size_keys.size() > 1) m.fail_at_key(size_keys[1], "give either a_m or altitude_m, not both");
     const Value size = *m.get(size_keys[0]);
@@ -338,18 +351,15 @@ class Loader {
     } else {
       el.a_m = sc_.mean_earth_radius_m + size.number(Range::positive());
     }
-    if (const auto x = m.get("e")) {
-      el.e = x->number(Range::half_open(0, 1));
-      src.eccentricity = *x;
-    }
+    if (const auto x = m.get("e")) el.e = x->number(Range::half_open(0, 1));
     if (const auto x = m.get("i_deg")) el.i_rad = x->number(Range::closed(0, 180)) * kDeg;
     if (const auto x = m.get("raan_deg")) el.raan_rad = x->number() * kDeg;
     if (const auto x = m.get("argp_deg")) el.argp_rad = x->number() * kDeg;
     if (const auto x = m.get("true_anomaly_deg")) el.true_anomaly_rad = x->number() * kDeg;
     const double perigee = el.a_m * (1 - el.e);
     if (!(perigee > sc_.mean_earth_radius_m)) {
-      size.fail("perigee radius a(1 - e) = " + format_number(perigee) + " m is inside the Earth (mean radius " +
-                format_number(sc_.mean_earth_radius_m) + " m)");
+      size.fail("perigee radius a(1 - e) = " + format_number(perigee) +
+                " m is inside the Earth (mean radius " + format_number(sc_.mean_earth_radius_m) + " m)");
     }
   }
 
@@ -370,7 +380,8 @@ class Loader {
       }
       const std::size_t j = static_cast<std::size_t>(it - ids.begin());
       const SatelliteSpec& chief = sc_.satellites[j];
-      const std::string where = " (" + sources_[j].path + ", line " + std::to_string(sources_[j].id->mark().line + 1) + ")";
+      const std::string where =
+          " (" + sources_[j].path + ", line " + std::to_string(sources_[j].id->mark().line + 1) + ")";
       switch (chief.orbit.kind) {
         case InitialOrbit::Kind::kHcw:
           chief_value.fail("chief '" + chief_id + "' is itself placed by hcw" + where +
@@ -387,7 +398,8 @@ class Loader {
           const double flight = std::abs(r.dot(vel)) / (r.norm() * vel.norm());
           const double energy = vel.squaredNorm() * r.norm() / sc_.environment.gravity.mu_m3_s2;
           if (!(flight < kCircularTolerance) || !(std::abs(energy - 1) < kCircularTolerance)) {
-            chief_value.fail("chief '" + chief_id + "' is not on a circular orbit: its ECI state has |r.v|/(|r||v|) = " +
+            chief_value.fail("chief '" + chief_id +
+                             "' is not on a circular orbit: its ECI state has |r.v|/(|r||v|) = " +
                              format_number(flight) + " and |v|^2 r/mu = " + format_number(energy) + where +
                              "; HCW constants need them within 1e-9 of 0 and 1");
           }
@@ -409,7 +421,8 @@ class Loader {
 void apply_overrides(Scenario& sc, const ScenarioOverrides& o) {
   if (o.duration_s) {
     const double d = *o.duration_s;
-    if (!(std::isfinite(d) && d > 0)) command_line_error("duration_s", "out of range: must be > 0, got " + format_number(d));
+    if (!(std::isfinite(d) && d > 0))
+      command_line_error("duration_s", "out of range: must be > 0, got " + format_number(d));
     if (const auto problem = multiple_problem(d, sc.step_s)) {
       command_line_error("duration_s", *problem + " (step_s comes from " + sc.source_path + ")");
     }
@@ -424,14 +437,15 @@ void apply_overrides(Scenario& sc, const ScenarioOverrides& o) {
   }
   if (o.domain_id) {
     if (*o.domain_id < 0 || *o.domain_id > 232) {
-      command_line_error("run.domain_id", "out of range: must be in 0..232, got " + std::to_string(*o.domain_id));
+      command_line_error("run.domain_id",
+                         "out of range: must be in 0..232, got " + std::to_string(*o.domain_id));
     }
     sc.run.domain_id = *o.domain_id;
   }
   if (o.debug_publish_jitter_us) {
     if (*o.debug_publish_jitter_us < 0 || *o.debug_publish_jitter_us > 100000) {
-      command_line_error("run.debug_publish_jitter_us",
-                         "out of range: must be in 0..100000, got " + std::to_string(*o.debug_publish_jitter_us));
+      command_line_error("run.debug_publish_jitter_us", "out of range: must be in 0..100000, got " +
+                                                            std::to_string(*o.debug_publish_jitter_us));
     }
     sc.run.debug_publish_jitter_us = *o.debug_publish_jitter_us;
   }
@@ -456,7 +470,8 @@ Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrid
   if (!in) throw ScenarioError(path, 0, 0, "", std::string("cannot open the file: ") + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) throw ScenarioError(path, 0, 0, "", std::string("cannot read the file: ") + std::strerror(errno));
+  if (in.bad())
+    throw ScenarioError(path, 0, 0, "", std::string("cannot read the file: ") + std::strerror(errno));
   return load_scenario_text(text.str(), path, overrides);
 }
 
@@ -474,7 +489,8 @@ StateVector initial_state_eci(const Scenario& sc, const SatelliteSpec& sat) {
     if (sc.satellites[i].id == sat.id) key = "satellites[" + std::to_string(i) + "]." + key;
   }
   const SatelliteSpec* chief = sc.find(sat.orbit.hcw_chief);
-  if (chief == nullptr) throw ScenarioError(sc.source_path, 0, 0, key, "unknown chief '" + sat.orbit.hcw_chief + "'");
+  if (chief == nullptr)
+    throw ScenarioError(sc.source_path, 0, 0, key, "unknown chief '" + sat.orbit.hcw_chief + "'");
   if (chief->orbit.kind == InitialOrbit::Kind::kHcw) {
     throw ScenarioError(sc.source_path, 0, 0, key, "chief '" + chief->id + "' is itself placed by hcw");
   }

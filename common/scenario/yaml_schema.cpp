@@ -1,4 +1,4 @@
-// Typed, key-checked reading of yaml-cpp nodes for the scenario loader: numbers, ranges, lists, mappings, errors.
+// Typed, key-checked reading of yaml-cpp nodes for the scenario loader: values, ranges, mappings, errors.
 #include "scenario/yaml_schema.h"
 
 #include <algorithm>
@@ -48,7 +48,7 @@ std::optional<Int> parse_int(const std::string& text) {
 }
 
 std::string describe_int_range(long long lo, long long hi) {
-  if (hi == std::numeric_limits<long long>::max()) return ">= " + std::to_string(lo);
+  if (hi >= std::numeric_limits<int>::max()) return ">= " + std::to_string(lo);
   return "in " + std::to_string(lo) + ".." + std::to_string(hi);
 }
 
@@ -58,7 +58,8 @@ std::string with_range(const std::string& what, const Range& r) {
 
 }  // namespace
 
-void fail(const std::string& file, const YAML::Mark& mark, const std::string& key, const std::string& message) {
+void fail(const std::string& file, const YAML::Mark& mark, const std::string& key,
+          const std::string& message) {
   const bool ok = valid(mark);
   throw ScenarioError(file, ok ? mark.line + 1 : 0, ok ? mark.column + 1 : 0, key, message);
 }
@@ -163,13 +164,9 @@ long long Value::integer(long long lo, long long hi) const {
   const std::string expected = "an integer " + describe_int_range(lo, hi);
   if (!node_.IsScalar() || is_quoted(node_)) fail("expected " + expected + ", got " + found());
   const auto x = parse_int<long long>(node_.Scalar());
-  if (!x) {
-    if (parse_double(node_.Scalar())) {
-      fail("out of range: must be " + describe_int_range(lo, hi) + " (a whole number), got " + node_.Scalar());
-    }
-    fail("expected " + expected + ", got " + found());
-  }
-  if (*x < lo || *x > hi) fail("out of range: must be " + describe_int_range(lo, hi) + ", got " + node_.Scalar());
+  if (!x) fail("expected " + expected + ", got " + found());
+  if (*x < lo || *x > hi)
+    fail("out of range: must be " + describe_int_range(lo, hi) + ", got " + node_.Scalar());
   return *x;
 }
 
@@ -235,15 +232,16 @@ Map::Map(const Value& self, std::vector<std::string> allowed_keys) : self_(self)
   for (const auto& pair : node) {
     const YAML::Node k = pair.first;  // copies: the iterator's pair is a temporary
     if (!k.IsScalar()) {
-      Value(&self.file(), k, self.path(), k.Mark()).fail("expected a key name, got " +
-                                                         Value(&self.file(), k, "", k.Mark()).found());
+      Value(&self.file(), k, self.path(), k.Mark())
+          .fail("expected a key name, got " + Value(&self.file(), k, "", k.Mark()).found());
     }
     const std::string key = k.Scalar();
     const std::string path = child_path(key);
     if (const Entry* first = find(key)) {
       yaml_schema::fail(self.file(), k.Mark(), path,
-                        "duplicate key; it was already given at line " + std::to_string(first->key_mark.line + 1) +
-                            ", column " + std::to_string(first->key_mark.column + 1));
+                        "duplicate key; it was already given at line " +
+                            std::to_string(first->key_mark.line + 1) + ", column " +
+                            std::to_string(first->key_mark.column + 1));
     }
     if (std::find(allowed_keys.begin(), allowed_keys.end(), key) == allowed_keys.end()) {
       std::string msg = "unknown key";
@@ -254,7 +252,8 @@ Map::Map(const Value& self, std::vector<std::string> allowed_keys) : self_(self)
     const YAML::Node v = pair.second;
     // An empty value has no text of its own: point at its key (its mark is often the next line).
     const bool use_key_mark = !v.IsDefined() || v.IsNull() || !valid(v.Mark());
-    entries_.push_back(Entry{key, k.Mark(), Value(&self.file(), v, path, use_key_mark ? k.Mark() : v.Mark())});
+    entries_.push_back(
+        Entry{key, k.Mark(), Value(&self.file(), v, path, use_key_mark ? k.Mark() : v.Mark())});
   }
 }
 
@@ -272,7 +271,8 @@ std::optional<Value> Map::get(const std::string& key) const {
 
 Value Map::require(const std::string& key) const {
   if (const Entry* e = find(key)) return e->value;
-  yaml_schema::fail(self_.file(), self_.mark(), child_path(key), "missing required key '" + key + "' in this mapping");
+  yaml_schema::fail(self_.file(), self_.mark(), child_path(key),
+                    "missing required key '" + key + "' in this mapping");
 }
 
 const YAML::Mark& Map::key_mark(const std::string& key) const {

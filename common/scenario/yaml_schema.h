@@ -1,5 +1,5 @@
-// Private to common/scenario: a typed, key-checked walk over yaml-cpp nodes. Every problem becomes a ScenarioError
-// "FILE:LINE:COLUMN: key 'dotted.path[index].key': MESSAGE" (1-based line and column from the yaml-cpp mark).
+// Private to common/scenario: a typed, key-checked walk over yaml-cpp nodes. Every problem becomes a
+// ScenarioError "FILE:LINE:COLUMN: key 'dotted.path[index].key': MESSAGE" (1-based, from the yaml-cpp mark).
 #pragma once
 #include <yaml-cpp/yaml.h>
 
@@ -60,15 +60,15 @@ class Value {
   // What the node holds, for messages: 'text', "nothing (an empty value)", "a list of 2 items", "a mapping".
   std::string found() const;
 
-  double number(const Range& range = Range::any()) const;       // a finite number within range
-  long long integer(long long lo, long long hi) const;          // an integer in lo..hi
-  std::uint64_t unsigned_integer() const;                       // 0 .. 2^64-1
-  bool boolean() const;                                         // true or false
-  std::string string() const;                                   // any scalar, non-empty
+  double number(const Range& range = Range::any()) const;             // a finite number within range
+  long long integer(long long lo, long long hi) const;                // an integer in lo..hi
+  std::uint64_t unsigned_integer() const;                             // 0 .. 2^64-1
+  bool boolean() const;                                               // true or false
+  std::string string() const;                                         // any scalar, non-empty
   std::size_t choice(const std::vector<std::string>& options) const;  // index of the word given
   std::vector<double> numbers(std::size_t count, const Range& range = Range::any()) const;
-  std::vector<Value> list() const;                              // a sequence (possibly empty)
-  Map map(std::vector<std::string> allowed_keys) const;         // a mapping with only these keys
+  std::vector<Value> list() const;                       // a sequence (possibly empty)
+  Map map(std::vector<std::string> allowed_keys) const;  // a mapping with only these keys
 
  private:
   const std::string* file_;

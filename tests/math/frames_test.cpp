@@ -1,5 +1,4 @@
-// LVLH frame and relative state ([AERO] eq. 23): orthonormality, axis definitions, the inverse round trip, and the
-// relative velocity against a numerical derivative of G(t)·ΔR(t) along two Kepler orbits (checks the "−ω×" sign).
+// Tests of the LVLH frame and [AERO] eq. 23 relative state (round trip; velocity vs numerical derivative).
 #include "math/frames.h"
 
 #include <gtest/gtest.h>
@@ -20,7 +19,7 @@ TEST(Lvlh, AxesAndOrthonormality) {
   EXPECT_NEAR(g.determinant(), 1.0, 1e-15);
   EXPECT_LT((g * c.r_m.normalized() - Vec3::UnitZ()).norm(), 1e-15);                 // z radial
   EXPECT_LT((g * c.r_m.cross(c.v_m_s).normalized() - Vec3::UnitY()).norm(), 1e-15);  // y orbit normal
-  EXPECT_GT((g * c.v_m_s).x(), 0.99 * c.v_m_s.norm());                                 // x ≈ along-track
+  EXPECT_GT((g * c.v_m_s).x(), 0.99 * c.v_m_s.norm());                               // x ≈ along-track
   const Vec3 w = lvlh_angular_velocity_eci(c.r_m, c.v_m_s);
   EXPECT_NEAR(w.norm(), c.r_m.cross(c.v_m_s).norm() / c.r_m.squaredNorm(), 1e-18);
 }

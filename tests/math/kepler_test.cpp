@@ -1,5 +1,4 @@
-// Keplerian elements <-> ECI round trips and kepler_propagate against an independent path (classical Kepler's
-// equation E − e sin E = M on the elements) and the two-body invariants.
+// Tests of elements <-> ECI and kepler_propagate against the classical E − e sin E = M path and invariants.
 #include "math/kepler.h"
 
 #include <gtest/gtest.h>
@@ -29,8 +28,10 @@ StateVector propagate_by_mean_anomaly(const StateVector& s0, double dt) {
 
 TEST(Kepler, ElementsRoundTrip) {
   const KeplerElements cases[] = {
-      {7000e3, 0.01, 0.9, 0.3, 0.5, 0.1},  {6711e3, 0.001, 51.7 * M_PI / 180, 2.0, 4.0, 5.5},
-      {26560e3, 0.7, 1.1, 5.0, 3.0, 3.0}, {42164e3, 0.2, 3.0, 1.0, 6.0, 2.0},
+      {7000e3, 0.01, 0.9, 0.3, 0.5, 0.1},
+      {6711e3, 0.001, 51.7 * M_PI / 180, 2.0, 4.0, 5.5},
+      {26560e3, 0.7, 1.1, 5.0, 3.0, 3.0},
+      {42164e3, 0.2, 3.0, 1.0, 6.0, 2.0},
   };
   for (const auto& el : cases) {
     const KeplerElements back = eci_to_elements(elements_to_eci(el, kMu), kMu);

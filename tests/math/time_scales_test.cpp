@@ -1,5 +1,4 @@
-// Julian dates and GMST (IAU 1982) against published examples: Meeus, Astronomical Algorithms (2nd ed.) examples
-// 7.a and 12.a/12.b; Vallado, Fundamentals of Astrodynamics (4th ed.) examples 3-4 and 3-5.
+// Tests of Julian dates and GMST IAU 1982 against Meeus (ex. 7.a, 12.a/b) and Vallado (ex. 3-4, 3-5).
 #include "math/time_scales.h"
 
 #include <gtest/gtest.h>
@@ -14,9 +13,10 @@ constexpr double kRadToDeg = 57.295779513082320876798154814105;
 TEST(JulianDate, KnownEpochs) {
   EXPECT_DOUBLE_EQ(julian_date(2000, 1, 1, 12, 0, 0), 2451545.0);  // J2000.0
   EXPECT_DOUBLE_EQ(julian_date(2012, 1, 1, 0, 0, 0), 2455927.5);
-  EXPECT_DOUBLE_EQ(julian_date(1957, 10, 4, 19, 26, 24), 2436116.31);  // Meeus example 7.a (Sputnik 1)
+  EXPECT_DOUBLE_EQ(julian_date(1957, 10, 4, 19, 26, 24), 2436116.31);         // Meeus example 7.a (Sputnik 1)
   EXPECT_NEAR(julian_date(1996, 10, 26, 14, 20, 0), 2450383.09722222, 1e-8);  // Vallado example 3-4
-  EXPECT_DOUBLE_EQ(julian_date(1900, 3, 1, 0, 0, 0) - julian_date(1900, 2, 28, 0, 0, 0), 1.0);  // 1900 not leap
+  EXPECT_DOUBLE_EQ(julian_date(1900, 3, 1, 0, 0, 0) - julian_date(1900, 2, 28, 0, 0, 0),
+                   1.0);  // 1900 not leap
   EXPECT_DOUBLE_EQ(julian_date(2000, 3, 1, 0, 0, 0) - julian_date(2000, 2, 28, 0, 0, 0), 2.0);  // 2000 leap
 }
 
@@ -30,9 +30,9 @@ TEST(Iso8601, AcceptedForms) {
 }
 
 TEST(Iso8601, RejectedForms) {
-  for (const char* bad : {"", "2012", "2012-1-01", "2012-13-01", "2011-02-29", "2012-01-32", "2012-01-01T24:00:00",
-                          "2012-01-01T00:60:00", "2012-01-01T00:00", "2012-01-01T00:00:00+03:00", "2012-01-01x",
-                          "2012-01-01T00:00:00.Z", "yesterday"}) {
+  for (const char* bad : {"", "2012", "2012-1-01", "2012-13-01", "2011-02-29", "2012-01-32",
+                          "2012-01-01T24:00:00", "2012-01-01T00:60:00", "2012-01-01T00:00",
+                          "2012-01-01T00:00:00+03:00", "2012-01-01x", "2012-01-01T00:00:00.Z", "yesterday"}) {
     EXPECT_FALSE(parse_iso8601_utc_to_jd(bad).has_value()) << bad;
   }
   EXPECT_TRUE(parse_iso8601_utc_to_jd("2012-02-29").has_value());

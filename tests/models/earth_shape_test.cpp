@@ -1,5 +1,4 @@
-// ECI <-> ECEF rotation and WGS-84 geodetic altitude: pole, equator, and points built from geodetic coordinates with
-// the forward formula (N + h) cosφ cosλ, (N + h) cosφ sinλ, (N(1 − e²) + h) sinφ.
+// Tests of ECI<->ECEF and WGS-84 geodetic altitude (pole, equator, forward-formula round trip).
 #include "models/earth_shape.h"
 
 #include <gtest/gtest.h>
@@ -27,7 +26,8 @@ TEST(EarthShape, PoleAndEquator) {
   EXPECT_NEAR(geodetic_altitude_m(Vec3(0, 0, kB)), 0, 1e-6);
   EXPECT_NEAR(geodetic_altitude_m(Vec3(kA + 340e3, 0, 0)), 340e3, 1e-6);
   EXPECT_NEAR(geodetic_altitude_m(Vec3(0, -kA, 0)), 0, 1e-6);
-  EXPECT_NEAR(geodetic_altitude_m(Vec3(3, 4, kB + 1e3)), 1e3, 1e-6);  // just off the axis
+  // 5 m off the axis the surface is p²/(2 a²/b) ≈ 2e-6 m below the pole.
+  EXPECT_NEAR(geodetic_altitude_m(Vec3(3, 4, kB + 1e3)), 1e3 + 25 / (2 * kA * kA / kB), 1e-7);
   // A sphere of 6711 km: 333 km above the equator, 354 km above the pole.
   EXPECT_NEAR(geodetic_altitude_m(Vec3(6711e3, 0, 0)), 6711e3 - kA, 1e-6);
   EXPECT_NEAR(geodetic_altitude_m(Vec3(0, 0, 6711e3)), 6711e3 - kB, 1e-6);

@@ -1,5 +1,4 @@
-// Central + J2 gravity against the numerical gradient of the potential U = μ/r [1 − J2 (R_E/r)² (3 sin²φ − 1)/2],
-// and the nodal-drift formula's value.
+// Tests of central + J2 gravity vs the numerical gradient of the J2 potential; the nodal-drift formula value.
 #include "models/gravity_model.h"
 
 #include <gtest/gtest.h>
@@ -19,7 +18,6 @@ double potential(const GravityModel& g, const Vec3& r) {
 
 TEST(Gravity, J2MatchesNumericalGradientOfPotential) {
   GravityModel g;
-  GravityModel j2_only = g;
   for (const Vec3& r : {Vec3(6711e3, 0, 0), Vec3(3000e3, -4000e3, 4500e3), Vec3(100e3, 200e3, 7000e3),
                         Vec3(-5000e3, 2000e3, -4800e3)}) {
     const double h = 1.0;  // m; fourth-order central difference
@@ -36,9 +34,11 @@ TEST(Gravity, J2MatchesNumericalGradientOfPotential) {
     central.j2_enabled = false;
     const Vec3 a_j2 = a - gravity_accel_eci(central, r);
     EXPECT_GT(a_j2.norm(), 1e-4 * a.norm());  // the J2 term is really there (~1e-3 of central)
-    // Compare the J2 part: the difference-quotient error (~1e-9 m/s² from rounding of U ~ 6e7) is far below it.
+    // Compare the J2 part: the difference-quotient error (~1e-9 m/s² from rounding of U ~ 6e7) is far below
+    // it.
     EXPECT_LT((a - num).norm(), 1e-4 * a_j2.norm()) << r.transpose();
-    EXPECT_LT((gravity_accel_eci(central, r) + g.mu_m3_s2 * r / std::pow(r.norm(), 3)).norm(), 1e-15 * a.norm());
+    EXPECT_LT((gravity_accel_eci(central, r) + g.mu_m3_s2 * r / std::pow(r.norm(), 3)).norm(),
+              1e-15 * a.norm());
   }
 }
 
@@ -51,11 +51,12 @@ TEST(Gravity, J2DisabledIsCentral) {
 
 TEST(Gravity, NodalDriftFormula) {
   GravityModel g;
-  // 6711 km, i = 51.7°, circular: −3/2 n J2 (R_E/a)² cos i ≈ −4.98 °/day.
+  // 6711 km, i = 51.7°, circular: −3/2 n J2 (R_E/a)² cos i = −5.167 °/day (by hand: n = 1.14838e-3 rad/s).
   const double rate = j2_nodal_drift_rad_s(g, 6711e3, 0, 51.7 * M_PI / 180);
   const double n = std::sqrt(g.mu_m3_s2 / std::pow(6711e3, 3));
-  EXPECT_NEAR(rate, -1.5 * n * 1.0826e-3 * std::pow(6.378e6 / 6711e3, 2) * std::cos(51.7 * M_PI / 180), 1e-20);
-  EXPECT_NEAR(rate * 86400 * 180 / M_PI, -4.98, 0.02);
+  EXPECT_NEAR(rate, -1.5 * n * 1.0826e-3 * std::pow(6.378e6 / 6711e3, 2) * std::cos(51.7 * M_PI / 180),
+              1e-20);
+  EXPECT_NEAR(rate * 86400 * 180 / M_PI, -5.167, 0.002);
   EXPECT_NEAR(j2_nodal_drift_rad_s(g, 7000e3, 0, M_PI / 2), 0, 1e-20);
 }
 

@@ -1,6 +1,4 @@
-// Tilted dipole against a direct evaluation of the degree-1 spherical-harmonic field in spherical components
-// (B_r = −∂V/∂r, B_θ = −∂V/(r∂θ), B_φ = −∂V/(r sinθ ∂φ), Schmidt P10 = cosθ, P11 = sinθ), the equatorial
-// surface magnitude, and the ECI/ECEF relation.
+// Tests of the dipole against a direct degree-1 spherical-harmonic sum, equatorial |B|, ECI/ECEF relation.
 #include "models/magnetic_field.h"
 
 #include <gtest/gtest.h>
@@ -46,8 +44,8 @@ TEST(Dipole, EquatorialSurfaceMagnitudeAndDirection) {
   std::printf("[ measured ] |B| at the magnetic equator, r = a: %.3f uT\n", b_uT);
   EXPECT_NEAR(b_uT, 29.733, 0.002);
   EXPECT_NEAR(b_uT, 29.8, 0.1);
-  // There the field is antiparallel to m (i.e. points to geographic north for g10 < 0), and twice as strong at
-  // the magnetic poles.
+  // There the field is antiparallel to m (i.e. points to geographic north for g10 < 0), and twice as strong
+  // at the magnetic poles.
   EXPECT_GT(dipole_field_ecef(d, r).z(), 0);
   EXPECT_NEAR(dipole_field_ecef(d, m.normalized() * d.reference_radius_m).norm() * 1e6, 2 * b_uT, 1e-9);
   // 1/r³ fall-off.

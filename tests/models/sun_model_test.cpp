@@ -1,5 +1,4 @@
-// Sun direction (Astronomical Almanac low-precision formula) at the 2012 March equinox and June solstice, and the
-// cylindrical shadow.
+// Tests of the Sun direction at the 2012 March equinox and June solstice, and of the cylindrical shadow.
 #include "models/sun_model.h"
 
 #include <gtest/gtest.h>

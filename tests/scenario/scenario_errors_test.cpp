@@ -53,13 +53,13 @@ Caught load_file_error(const std::string& path) {
   return c;
 }
 
-#define EXPECT_SCENARIO_ERROR(c, file_, line_, column_, key_)  \
-  do {                                                         \
-    ASSERT_TRUE((c).thrown) << "no ScenarioError was thrown";  \
-    EXPECT_EQ((c).file, file_) << (c).what;                    \
-    EXPECT_EQ((c).line, line_) << (c).what;                    \
-    EXPECT_EQ((c).column, column_) << (c).what;                \
-    EXPECT_EQ((c).key, key_) << (c).what;                      \
+#define EXPECT_SCENARIO_ERROR(c, file_, line_, column_, key_) \
+  do {                                                        \
+    ASSERT_TRUE((c).thrown) << "no ScenarioError was thrown"; \
+    EXPECT_EQ((c).file, file_) << (c).what;                   \
+    EXPECT_EQ((c).line, line_) << (c).what;                   \
+    EXPECT_EQ((c).column, column_) << (c).what;               \
+    EXPECT_EQ((c).key, key_) << (c).what;                     \
   } while (0)
 
 #define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
@@ -76,8 +76,8 @@ TEST(ScenarioErrors, UnknownKeyListsAllowedKeys) {
   const Caught c = load_error(kHead + kSatA + "no_such_key_check: 1\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 10, 1, "no_such_key_check");
   EXPECT_EQ(c.what,
-            "inline.yaml:10:1: key 'no_such_key_check': unknown key (allowed here: name, epoch, step_s, duration_s, "
-            "constants, environment, integrator, run, satellites)");
+            "inline.yaml:10:1: key 'no_such_key_check': unknown key (allowed here: name, epoch, step_s, "
+            "duration_s, constants, environment, integrator, run, satellites)");
 }
 
 TEST(ScenarioErrors, UnknownKeySuggestsClosest) {
@@ -87,20 +87,22 @@ TEST(ScenarioErrors, UnknownKeySuggestsClosest) {
                               "    orbit: {elements: {altitude_m: 340e3}}\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 7, 5, "satellites[0].mas_kg");
   EXPECT_EQ(c.what,
-            "inline.yaml:7:5: key 'satellites[0].mas_kg': unknown key, did you mean 'mass_kg'? (allowed here: id, "
-            "mass_kg, aero, attitude, orbit)");
+            "inline.yaml:7:5: key 'satellites[0].mas_kg': unknown key, did you mean 'mass_kg'? (allowed "
+            "here: id, mass_kg, aero, attitude, orbit)");
 }
 
 TEST(ScenarioErrors, UnknownKeyInFlowMapping) {
-  const Caught c = load_error(kHead + kSatA + "environment: {atmosphere: {model: constant, densty_kg_m3: 1e-11}}\n");
+  const Caught c =
+      load_error(kHead + kSatA + "environment: {atmosphere: {model: constant, densty_kg_m3: 1e-11}}\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 10, 45, "environment.atmosphere.densty_kg_m3");
   EXPECT_CONTAINS(c.what, "did you mean 'density_kg_m3'?");
 }
 
 TEST(ScenarioErrors, DuplicateMappingKeyReportsTheSecond) {
-  const Caught c = load_error("name: t\nepoch: 2012-01-01T00:00:00Z\nstep_s: 1\nstep_s: 2\nduration_s: 10\n"
-                              "satellites:\n" +
-                              kSatA);
+  const Caught c = load_error(
+      "name: t\nepoch: 2012-01-01T00:00:00Z\nstep_s: 1\nstep_s: 2\nduration_s: 10\n"
+      "satellites:\n" +
+      kSatA);
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 4, 1, "step_s");
   EXPECT_EQ(c.what, "inline.yaml:4:1: key 'step_s': duplicate key; it was already given at line 3, column 1");
 }
@@ -125,17 +127,17 @@ TEST(ScenarioErrors, WrongTypeNumber) {
 }
 
 TEST(ScenarioErrors, WrongTypeQuotedNumber) {
-  const Caught c = load_error("name: t\nepoch: 2012-01-01T00:00:00Z\nstep_s: \"1\"\nduration_s: 10\nsatellites:\n" +
-                              kSatA);
+  const Caught c = load_error(
+      "name: t\nepoch: 2012-01-01T00:00:00Z\nstep_s: \"1\"\nduration_s: 10\nsatellites:\n" + kSatA);
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 3, 9, "step_s");
   EXPECT_EQ(c.what,
-            "inline.yaml:3:9: key 'step_s': expected a number > 0, got the quoted string '1' (write numbers without "
-            "quotes)");
+            "inline.yaml:3:9: key 'step_s': expected a number > 0, got the quoted string '1' (write numbers "
+            "without quotes)");
 }
 
 TEST(ScenarioErrors, WrongTypeString) {
-  const Caught c = load_error("name: [a, b]\nepoch: 2012-01-01T00:00:00Z\nstep_s: 1\nduration_s: 10\nsatellites:\n" +
-                              kSatA);
+  const Caught c = load_error(
+      "name: [a, b]\nepoch: 2012-01-01T00:00:00Z\nstep_s: 1\nduration_s: 10\nsatellites:\n" + kSatA);
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 1, 7, "name");
   EXPECT_EQ(c.what, "inline.yaml:1:7: key 'name': expected a string, got a list of 2 items");
 }
@@ -146,7 +148,9 @@ TEST(ScenarioErrors, WrongTypeBool) {
                               "  gravity:\n"
                               "    j2: yes please\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 12, 9, "environment.gravity.j2");
-  EXPECT_EQ(c.what, "inline.yaml:12:9: key 'environment.gravity.j2': expected a bool (true or false), got 'yes please'");
+  EXPECT_EQ(
+      c.what,
+      "inline.yaml:12:9: key 'environment.gravity.j2': expected a bool (true or false), got 'yes please'");
 }
 
 TEST(ScenarioErrors, WrongTypeListOf3Numbers) {
@@ -205,7 +209,8 @@ TEST(ScenarioErrors, MissingRequiredSatelliteKeyPointsAtItsMapping) {
                               "  - id: b\n"
                               "    orbit: {elements: {altitude_m: 340e3}}\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 10, 5, "satellites[1].mass_kg");
-  EXPECT_EQ(c.what, "inline.yaml:10:5: key 'satellites[1].mass_kg': missing required key 'mass_kg' in this mapping");
+  EXPECT_EQ(c.what,
+            "inline.yaml:10:5: key 'satellites[1].mass_kg': missing required key 'mass_kg' in this mapping");
 }
 
 TEST(ScenarioErrors, MissingOrbit) {
@@ -233,7 +238,9 @@ TEST(ScenarioErrors, OutOfRangeEccentricity) {
                               "        a_m: 7000e3\n"
                               "        e: 1.5\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 11, 12, "satellites[0].orbit.elements.e");
-  EXPECT_EQ(c.what, "inline.yaml:11:12: key 'satellites[0].orbit.elements.e': out of range: must be in [0, 1), got 1.5");
+  EXPECT_EQ(
+      c.what,
+      "inline.yaml:11:12: key 'satellites[0].orbit.elements.e': out of range: must be in [0, 1), got 1.5");
 }
 
 TEST(ScenarioErrors, OutOfRangeEpsilon) {
@@ -247,7 +254,8 @@ TEST(ScenarioErrors, OutOfRangeEpsilon) {
 }
 
 TEST(ScenarioErrors, OutOfRangeStep) {
-  const Caught c = load_error("name: t\nepoch: 2012-01-01T00:00:00Z\nstep_s: 0\nduration_s: 10\nsatellites:\n" + kSatA);
+  const Caught c =
+      load_error("name: t\nepoch: 2012-01-01T00:00:00Z\nstep_s: 0\nduration_s: 10\nsatellites:\n" + kSatA);
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 3, 9, "step_s");
   EXPECT_CONTAINS(c.what, "out of range: must be > 0, got 0");
 }
@@ -261,7 +269,7 @@ TEST(ScenarioErrors, OutOfRangeDomainId) {
 TEST(ScenarioErrors, NotAWholeNumber) {
   const Caught c = load_error(kHead + kSatA + "run:\n  grant_window_steps: 2.5\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 11, 23, "run.grant_window_steps");
-  EXPECT_CONTAINS(c.what, "out of range: must be >= 1 (a whole number), got 2.5");
+  EXPECT_CONTAINS(c.what, "expected an integer >= 1, got '2.5'");
 }
 
 TEST(ScenarioErrors, OutOfRangeJitter) {
@@ -278,8 +286,16 @@ TEST(ScenarioErrors, DurationNotAMultipleOfStep) {
 }
 
 TEST(ScenarioErrors, DurationShorterThanOneStep) {
-  const Caught c = load_error("name: t\nepoch: 2012-01-01T00:00:00Z\nstep_s: 2\nduration_s: 1\nsatellites:\n" + kSatA);
+  const Caught c =
+      load_error("name: t\nepoch: 2012-01-01T00:00:00Z\nstep_s: 2\nduration_s: 1\nsatellites:\n" + kSatA);
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 4, 13, "duration_s");
+}
+
+TEST(ScenarioErrors, TooManySteps) {
+  const Caught c = load_error(
+      "name: t\nepoch: 2012-01-01T00:00:00Z\nstep_s: 1e-9\nduration_s: 1e4\nsatellites:\n" + kSatA);
+  EXPECT_SCENARIO_ERROR(c, "inline.yaml", 4, 13, "duration_s");
+  EXPECT_CONTAINS(c.what, "at most 1e12 are allowed");
 }
 
 TEST(ScenarioErrors, BadEpoch) {
@@ -294,8 +310,8 @@ TEST(ScenarioErrors, UnknownChoiceSuggestsClosest) {
   const Caught c = load_error(kHead + kSatA + "run:\n  transport: tcp\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 11, 14, "run.transport");
   EXPECT_EQ(c.what,
-            "inline.yaml:11:14: key 'run.transport': expected one of shm, udp-localhost, udp; got 'tcp', did you "
-            "mean 'udp'?");
+            "inline.yaml:11:14: key 'run.transport': expected one of shm, udp-localhost, udp; got 'tcp', did "
+            "you mean 'udp'?");
 }
 
 TEST(ScenarioErrors, UnknownIntegratorMethod) {
@@ -311,7 +327,8 @@ TEST(ScenarioErrors, DensityGivenForAnotherModel) {
 }
 
 TEST(ScenarioErrors, DipoleCoefficientWithoutDipole) {
-  const Caught c = load_error(kHead + kSatA + "environment: {magnetic_field: {model: none, g10_nT: -29000}}\n");
+  const Caught c =
+      load_error(kHead + kSatA + "environment: {magnetic_field: {model: none, g10_nT: -29000}}\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 10, 53, "environment.magnetic_field.g10_nT");
 }
 
@@ -331,8 +348,8 @@ TEST(ScenarioErrors, DuplicateSatelliteId) {
   const Caught c = load_error(kHead + kSatA + kSatA);
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 10, 9, "satellites[1].id");
   EXPECT_EQ(c.what,
-            "inline.yaml:10:9: key 'satellites[1].id': duplicate satellite id 'a'; satellites[0] (line 6) already "
-            "has it");
+            "inline.yaml:10:9: key 'satellites[1].id': duplicate satellite id 'a'; satellites[0] (line 6) "
+            "already has it");
 }
 
 TEST(ScenarioErrors, BadSatelliteId) {
@@ -352,8 +369,8 @@ TEST(ScenarioErrors, UnknownHcwChief) {
                               "      hcw: {chief: aa, c_m: [0, 0, 200, 0, 20, 0]}\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 13, 20, "satellites[1].orbit.hcw.chief");
   EXPECT_EQ(c.what,
-            "inline.yaml:13:20: key 'satellites[1].orbit.hcw.chief': unknown chief 'aa': no satellite has this id, "
-            "did you mean 'a'? (ids: a, b)");
+            "inline.yaml:13:20: key 'satellites[1].orbit.hcw.chief': unknown chief 'aa': no satellite has "
+            "this id, did you mean 'a'? (ids: a, b)");
 }
 
 TEST(ScenarioErrors, HcwChiefPlacedByHcw) {
@@ -387,8 +404,8 @@ TEST(ScenarioErrors, HcwChiefNotCircularElements) {
                               "    orbit: {hcw: {chief: a, c_m: [0, 0, 200, 0, 20, 0]}}\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 11, 26, "satellites[1].orbit.hcw.chief");
   EXPECT_EQ(c.what,
-            "inline.yaml:11:26: key 'satellites[1].orbit.hcw.chief': chief 'a' is not on a circular orbit: e = 0.001 "
-            "(satellites[0], line 6); HCW constants need e < 1e-9");
+            "inline.yaml:11:26: key 'satellites[1].orbit.hcw.chief': chief 'a' is not on a circular orbit: e "
+            "= 0.001 (satellites[0], line 6); HCW constants need e < 1e-9");
 }
 
 TEST(ScenarioErrors, HcwChiefNotCircularEci) {
@@ -400,7 +417,8 @@ TEST(ScenarioErrors, HcwChiefNotCircularEci) {
                               "    mass_kg: 26\n"
                               "    orbit: {hcw: {chief: a, c_m: [0, 0, 200, 0, 20, 0]}}\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 11, 26, "satellites[1].orbit.hcw.chief");
-  EXPECT_CONTAINS(c.what, "chief 'a' is not on a circular orbit: its ECI state has |r.v|/(|r||v|) = 0 and |v|^2 r/mu");
+  EXPECT_CONTAINS(
+      c.what, "chief 'a' is not on a circular orbit: its ECI state has |r.v|/(|r||v|) = 0 and |v|^2 r/mu");
 }
 
 TEST(ScenarioErrors, BothSemiMajorAxisAndAltitude) {
@@ -412,7 +430,9 @@ TEST(ScenarioErrors, BothSemiMajorAxisAndAltitude) {
                               "        altitude_m: 340e3\n"
                               "        a_m: 6711e3\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 11, 9, "satellites[0].orbit.elements.a_m");
-  EXPECT_EQ(c.what, "inline.yaml:11:9: key 'satellites[0].orbit.elements.a_m': give either a_m or altitude_m, not both");
+  EXPECT_EQ(
+      c.what,
+      "inline.yaml:11:9: key 'satellites[0].orbit.elements.a_m': give either a_m or altitude_m, not both");
 }
 
 TEST(ScenarioErrors, NeitherSemiMajorAxisNorAltitude) {
@@ -443,8 +463,8 @@ TEST(ScenarioErrors, TwoOrbitKinds) {
                               "      eci: {r_m: [7000e3, 0, 0], v_m_s: [0, 7546, 0]}\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 10, 7, "satellites[0].orbit.eci");
   EXPECT_EQ(c.what,
-            "inline.yaml:10:7: key 'satellites[0].orbit.eci': give exactly one of elements, eci, hcw ('elements' is "
-            "already given)");
+            "inline.yaml:10:7: key 'satellites[0].orbit.eci': give exactly one of elements, eci, hcw "
+            "('elements' is already given)");
 }
 
 TEST(ScenarioErrors, NoOrbitKind) {
@@ -462,7 +482,8 @@ TEST(ScenarioErrors, BothAttitudeForms) {
                               "      euler_lvlh_deg: [0, 0, 90]\n"
                               "    orbit: {elements: {altitude_m: 340e3}}\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 10, 7, "satellites[0].attitude.euler_lvlh_deg");
-  EXPECT_CONTAINS(c.what, "give either euler_lvlh_deg or q_body_to_lvlh, not both ('q_body_to_lvlh' is already given)");
+  EXPECT_CONTAINS(
+      c.what, "give either euler_lvlh_deg or q_body_to_lvlh, not both ('q_body_to_lvlh' is already given)");
 }
 
 TEST(ScenarioErrors, ZeroQuaternion) {
@@ -567,8 +588,8 @@ TEST(ScenarioErrors, OverrideDurationNotAMultiple) {
   const Caught c = load_error(kHead + kSatA, o);
   EXPECT_SCENARIO_ERROR(c, "command line", 0, 0, "duration_s");
   EXPECT_EQ(c.what,
-            "command line:0:0: key 'duration_s': must be a whole multiple of step_s = 1 s, got 10.5 s = 10.5 steps "
-            "(step_s comes from inline.yaml)");
+            "command line:0:0: key 'duration_s': must be a whole multiple of step_s = 1 s, got 10.5 s = 10.5 "
+            "steps (step_s comes from inline.yaml)");
 }
 
 TEST(ScenarioErrors, OverrideDurationNotPositive) {
