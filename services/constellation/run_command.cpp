@@ -57,51 +57,54 @@ std::string make_run_id() {
   return s.str();
 }
 
-// Child exits collected by a reaper thread that wakes the launcher's WaitSet.
+// Child exits collected by a reaper thread that wakes the launcher's WaitSet. The thread shares its state through
+// a shared_ptr, so that the launcher may go away while the thread still waits (it never returns).
 class Reaper {
  public:
-  explicit Reaper(fdds::GuardCondition& wake) : wake_(wake) {}
+  explicit Reaper(fdds::GuardCondition& wake) : shared_(std::make_shared<Shared>()) { shared_->wake = &wake; }
+  ~Reaper() {
+    std::lock_guard<std::mutex> lock(shared_->m);
+    shared_->wake = nullptr;
+  }
   void start() {
-    std::thread([this] {
+    std::thread([sh = shared_] {
       for (;;) {
         int status = 0;
         pid_t pid = ::waitpid(-1, &status, 0);
+        std::unique_lock<std::mutex> lock(sh->m);
         if (pid < 0) {
-          if (errno == EINTR) continue;
           if (errno == ECHILD) {
-            std::unique_lock<std::mutex> lock(m_);
-            cv_.wait(lock, [this] { return more_children_; });
-            more_children_ = false;
-            continue;
+            sh->cv.wait(lock, [&] { return sh->more_children; });
+            sh->more_children = false;
           }
-          return;
+          continue;
         }
-        {
-          std::lock_guard<std::mutex> lock(m_);
-          exits_.emplace_back(pid, status);
-        }
-        wake_.set_trigger_value(true);
+        sh->exits.emplace_back(pid, status);
+        if (sh->wake != nullptr) sh->wake->set_trigger_value(true);
       }
     }).detach();
   }
   void child_started() {
-    std::lock_guard<std::mutex> lock(m_);
-    more_children_ = true;
-    cv_.notify_all();
+    std::lock_guard<std::mutex> lock(shared_->m);
+    shared_->more_children = true;
+    shared_->cv.notify_all();
   }
   std::vector<std::pair<pid_t, int>> take() {
-    std::lock_guard<std::mutex> lock(m_);
-    auto out = std::move(exits_);
-    exits_.clear();
+    std::lock_guard<std::mutex> lock(shared_->m);
+    auto out = std::move(shared_->exits);
+    shared_->exits.clear();
     return out;
   }
 
  private:
-  fdds::GuardCondition& wake_;
-  std::mutex m_;
-  std::condition_variable cv_;
-  bool more_children_ = false;
-  std::vector<std::pair<pid_t, int>> exits_;
+  struct Shared {
+    std::mutex m;
+    std::condition_variable cv;
+    bool more_children = false;
+    fdds::GuardCondition* wake = nullptr;
+    std::vector<std::pair<pid_t, int>> exits;
+  };
+  std::shared_ptr<Shared> shared_;
 };
 
 class Launcher {

@@ -25,7 +25,7 @@ satellites:
     aero:
       body_area_m2: 0.1
       plates: [{normal_body: [0, 1, 0], area_m2: 0.6}]
-    orbit: {elements: {altitude_m: 340000, e: 0.001, i_deg: 51.7, raan_deg: 0, argp_deg: 0, true_anomaly_deg: 0}}
+    orbit: {elements: {altitude_m: 340000, e: 0, i_deg: 51.7, raan_deg: 0, argp_deg: 0, true_anomaly_deg: 0}}
   - id: b
     mass_kg: 26
     aero:

@@ -1,0 +1,34 @@
+// Test helper: runs the `constellation` CLI as a child process with its output in a file, and finds the
+// processes a launcher started (by parent pid) so that tests can kill one and check that none is left.
+#pragma once
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace cs::test {
+
+struct CliRun {
+  pid_t pid = -1;
+  std::string output_path;
+  int exit_code = -1;   // after wait()
+  bool signaled = false;
+  double seconds = 0;   // from start to exit
+};
+
+CliRun start_cli(const std::vector<std::string>& args, const std::string& output_path);
+// Waits for the child to exit (at most timeout_s; kills it after that and fails).
+void wait_cli(CliRun& run, double timeout_s);
+CliRun run_cli(const std::vector<std::string>& args, const std::string& output_path, double timeout_s = 120);
+
+std::string read_file(const std::string& path);
+nlohmann::json read_json(const std::string& path);
+std::string temp_dir(const std::string& name);
+
+std::vector<pid_t> children_of(pid_t parent);
+std::string process_name(pid_t pid);
+bool alive(pid_t pid);
+
+}  // namespace cs::test

@@ -1,0 +1,90 @@
+// Robustness of the launcher: kill -9 of a satellite mid-run is detected and named within 5 s and no process is
+// left; Ctrl-C stops everything; a bad scenario is refused before any process starts.
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "cli_process.h"
+
+namespace cs::test {
+namespace {
+
+const std::string kDefault = std::string(CS_SOURCE_DIR) + "/scenarios/default.yaml";
+
+// Waits until the launcher has started its processes; returns them.
+std::vector<pid_t> wait_for_children(pid_t launcher, std::size_t n) {
+  for (int i = 0; i < 200; ++i) {
+    auto c = children_of(launcher);
+    if (c.size() >= n) return c;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return children_of(launcher);
+}
+
+TEST(Launcher, KillNineOfASatelliteIsDetectedAndNothingIsLeft) {
+  const std::string out = temp_dir("crash");
+  CliRun r = start_cli({"run", kDefault, "--out", out, "--realtime", "50", "--domain", "66"}, out + "/cli.log");
+  auto kids = wait_for_children(r.pid, 5);
+  ASSERT_EQ(kids.size(), 5u);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  pid_t victim = -1;
+  for (pid_t p : kids) {
+    if (process_name(p) == "satellite") victim = p;
+  }
+  ASSERT_GT(victim, 0);
+  ASSERT_EQ(kill(victim, SIGKILL), 0);
+  wait_cli(r, 10);
+  EXPECT_LT(r.seconds, 5.0);
+  EXPECT_NE(r.exit_code, 0);
+  const std::string text = read_file(out + "/cli.log");
+  EXPECT_NE(text.find("satellite/"), std::string::npos) << text;
+  EXPECT_NE(text.find("signal 9"), std::string::npos) << text;
+  for (pid_t p : kids) EXPECT_FALSE(alive(p)) << "left behind: " << p << " " << process_name(p);
+}
+
+TEST(Launcher, InterruptStopsEveryProcess) {
+  const std::string out = temp_dir("sigint");
+  CliRun r = start_cli({"run", kDefault, "--out", out, "--realtime", "20", "--domain", "67"}, out + "/cli.log");
+  auto kids = wait_for_children(r.pid, 5);
+  ASSERT_EQ(kids.size(), 5u);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  kill(r.pid, SIGINT);
+  wait_cli(r, 15);
+  EXPECT_EQ(r.exit_code, 130) << read_file(out + "/cli.log");
+  for (pid_t p : kids) EXPECT_FALSE(alive(p)) << "left behind: " << p << " " << process_name(p);
+}
+
+TEST(Launcher, BadScenarioIsRefusedBeforeAnythingStarts) {
+  const std::string dir = temp_dir("bad");
+  const std::string bad = dir + "/bad.yaml";
+  {
+    std::ifstream in(kDefault);
+    std::ofstream o(bad);
+    o << in.rdbuf() << "\nno_such_key_check: 1\n";
+  }
+  int line = 0, n = 0;
+  {
+    std::ifstream in(bad);
+    std::string l;
+    while (std::getline(in, l)) {
+      ++n;
+      if (l.rfind("no_such_key_check", 0) == 0) line = n;
+    }
+  }
+  for (const std::string cmd : {"validate", "run"}) {
+    CliRun r = run_cli({cmd, bad}, dir + "/" + cmd + ".log", 30);
+    EXPECT_EQ(r.exit_code, 2);
+    const std::string text = read_file(dir + "/" + cmd + ".log");
+    EXPECT_NE(text.find(bad + ":" + std::to_string(line) + ":1: key 'no_such_key_check'"), std::string::npos)
+        << text;
+    EXPECT_TRUE(children_of(r.pid).empty());
+  }
+}
+
+}  // namespace
+}  // namespace cs::test
