@@ -44,11 +44,11 @@ ARKODE_ERKTableID table_id(IntegratorSettings::Method m) {
 const char* to_string(IntegratorSettings::Method m) {
   switch (m) {
     case IntegratorSettings::Method::kVerner65:
-      return "verner65";
+      return "verner-6-5";
     case IntegratorSettings::Method::kDormandPrince54:
-      return "dormand_prince54";
+      return "dormand-prince-5-4";
     case IntegratorSettings::Method::kFehlberg78:
-      return "fehlberg78";
+      return "fehlberg-7-8";
   }
   return "unknown";
 }

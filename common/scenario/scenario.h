@@ -1,8 +1,9 @@
 // A scenario as plain data: everything a run needs, after loading and validation (docs/scenario-reference.md).
 // The loader (scenario_loader.h) fills it from YAML; services and tests read it; models get plain parameters
-// from it through to_models.h.
+// from its fields.
 #pragma once
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>

@@ -207,7 +207,7 @@ TEST(OrbitPropagator, ResetAndErrors) {
   OrbitPropagator nan(IntegratorSettings{}, 0, s0,
                       [](double, const Vec3&, const Vec3&) { return Vec3(NAN, 0, 0); });
   EXPECT_THROW(nan.advance_to(1), std::runtime_error);
-  EXPECT_STREQ(to_string(IntegratorSettings::Method::kVerner65), "verner65");
+  EXPECT_STREQ(to_string(IntegratorSettings::Method::kVerner65), "verner-6-5");
 }
 
 }  // namespace

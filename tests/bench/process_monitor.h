@@ -1,0 +1,54 @@
+// Samples the processes started by a launcher (found in /proc by parent pid) at a fixed rate: the peak resident
+// memory (max of VmHWM) and the CPU time of each, grouped by process name (satellite, environment, supervisor).
+#pragma once
+#include <sys/types.h>
+
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+
+namespace cs::bench {
+
+struct ProcessSample {
+  std::string name;          // /proc/<pid>/comm
+  long vm_hwm_kib = 0;       // max VmHWM seen (peak resident set, KiB)
+  long rss_anon_kib = 0;     // max RssAnon seen (private anonymous memory, KiB)
+  double cpu_s = 0;          // utime + stime at the last sample
+};
+
+struct RoleSummary {
+  int processes = 0;
+  long max_vm_hwm_kib = 0;   // over the processes of this role
+  long max_rss_anon_kib = 0;
+  double cpu_s = 0;          // sum over the processes of this role (last samples)
+};
+
+class ProcessMonitor {
+ public:
+  // Watches the children of `parent` (and `parent` itself, under the name "launcher").
+  ProcessMonitor(pid_t parent, double rate_hz);
+  ~ProcessMonitor();
+  ProcessMonitor(const ProcessMonitor&) = delete;
+  ProcessMonitor& operator=(const ProcessMonitor&) = delete;
+
+  void stop();
+  std::map<std::string, RoleSummary> summary() const;
+  long samples_taken() const { return ticks_; }
+
+ private:
+  void loop();
+  void scan_for_children();
+  bool sample(pid_t pid, ProcessSample& s, bool is_launcher);
+
+  pid_t parent_;
+  double period_s_;
+  std::atomic<bool> stop_{false};
+  std::atomic<long> ticks_{0};
+  mutable std::mutex m_;
+  std::map<pid_t, ProcessSample> procs_;
+  std::thread thread_;
+};
+
+}  // namespace cs::bench
