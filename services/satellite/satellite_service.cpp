@@ -48,7 +48,7 @@ class PublishJitter {
   std::condition_variable cv_;
 };
 
-class SatelliteService {
+class SatelliteService : public fdds::DataReaderListener {
  public:
   SatelliteService(const Scenario& sc, const SatelliteServiceOptions& o)
       : sc_(sc),
@@ -60,13 +60,10 @@ class SatelliteService {
     state_writer_ = d.writer(d.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic),
                              dds::stream_writer_qos());
     sample_reader_ = d.reader(d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
-                              dds::stream_reader_qos(1), dds::satellite_partition(o.run_id, o.sat_id));
+                              dds::stream_reader_qos(1), dds::satellite_partition(o.run_id, o.sat_id), this);
     model_reader_ = d.reader(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
                              dds::latched_reader_qos(false, 1));
     waitset_.attach_condition(node_.wake());
-    sample_cond_ = &sample_reader_->get_statuscondition();
-    sample_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
-    waitset_.attach_condition(*sample_cond_);
     rc_cond_ = &node_.run_control_reader()->get_statuscondition();
     rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
     waitset_.attach_condition(*rc_cond_);
@@ -79,6 +76,14 @@ class SatelliteService {
   }
 
   void wake() { node_.trigger_wake(); }
+
+  // Samples are consumed in the reader's listener, and the step they complete is integrated right there: no
+  // hand-off to another thread on the hot path. The main thread only handles grants, peers and signals.
+  void on_data_available(fdds::DataReader*) override {
+    std::lock_guard<std::mutex> lock(step_mutex_);
+    drain_samples();
+    if (stepping_) advance_while_possible();
+  }
 
   int run() {
     node_.publish_status(constellation::PROC_STARTING, 0, 0, "");
@@ -100,6 +105,7 @@ class SatelliteService {
       exit_code_ = 128 + shutdown_signal_number();
       return false;
     }
+    std::lock_guard<std::mutex> lock(step_mutex_);
     if (!node_.drain_run_control()) {
       stop_ = "run control: " + node_.grants().error();
       exit_code_ = 4;
@@ -118,8 +124,8 @@ class SatelliteService {
         return false;
       }
     }
-    drain_samples();
     drain_model();
+    if (stepping_) advance_while_possible();
     return true;
   }
 
@@ -228,22 +234,15 @@ class SatelliteService {
     last_progress_ = Clock::now();
   }
 
-  int step_loop() {
+  // Integrates every step for which the sample and a grant are held (called with step_mutex_ held).
+  void advance_while_possible() {
     const std::uint64_t K = sc_.steps();
-    start_ = Clock::now();
-    last_progress_ = start_;
-    k_ = 0;
-    publish_state();
-    publish_progress(constellation::PROC_RUNNING, false);
     while (k_ < K) {
       auto it = samples_.find(k_);
-      if (it == samples_.end() || !node_.grants().granted(k_)) {
-        if (!wait_once(std::chrono::milliseconds(1000))) return fail(stop_);
-        continue;
-      }
+      if (it == samples_.end() || !node_.grants().granted(k_)) break;
       const EnvironmentSampleData sample = dds::from_msg(it->second);
       samples_.erase(it);
-      // Failures of step k would be applied here (wheel models arrive with attitude dynamics).
+      // Failures of step k (node_.grants().failures_at(k_, id)) are applied here once wheels exist.
       model_->advance(sample, static_cast<double>(k_ + 1) * sc_.step_s);
       ++k_;
       publish_state();
@@ -251,10 +250,42 @@ class SatelliteService {
         publish_progress(constellation::PROC_RUNNING, false);
       }
     }
-    final_digest_ = digest_.finish();
-    publish_progress(constellation::PROC_FINISHED, true);
+    if (k_ == K && !finished_) {
+      finished_ = true;
+      node_.trigger_wake();
+    }
+  }
+
+  int step_loop() {
+    {
+      std::lock_guard<std::mutex> lock(step_mutex_);
+      start_ = Clock::now();
+      last_progress_ = start_;
+      k_ = 0;
+      publish_state();
+      publish_progress(constellation::PROC_RUNNING, false);
+      stepping_ = true;
+      advance_while_possible();
+    }
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lock(step_mutex_);
+        if (finished_) break;
+      }
+      if (!wait_once(std::chrono::milliseconds(1000))) return fail(stop_);
+    }
+    {
+      std::lock_guard<std::mutex> lock(step_mutex_);
+      stepping_ = false;
+      final_digest_ = digest_.finish();
+      publish_progress(constellation::PROC_FINISHED, true);
+    }
     // Stay on the domain until the supervisor ends the run (it has then read the final status).
-    while (!node_.grants().finished()) {
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lock(step_mutex_);
+        if (node_.grants().finished()) break;
+      }
       if (!wait_once(std::chrono::milliseconds(1000))) {
         if (exit_code_ == 128 + 15 || exit_code_ == 128 + 2) return exit_code_;
         return fail(stop_);
@@ -271,7 +302,6 @@ class SatelliteService {
   fdds::DataReader* sample_reader_ = nullptr;
   fdds::DataReader* model_reader_ = nullptr;
   fdds::WaitSet waitset_;
-  fdds::StatusCondition* sample_cond_ = nullptr;
   fdds::StatusCondition* rc_cond_ = nullptr;
   fdds::StatusCondition* model_cond_ = nullptr;
   fdds::StatusCondition* writer_cond_ = nullptr;
@@ -283,6 +313,9 @@ class SatelliteService {
   StateDigest digest_;
   Digest32 final_digest_{};
   std::uint64_t k_ = 0;
+  std::mutex step_mutex_;  // guards the step state: samples_, grants, model_, k_, digest_
+  bool stepping_ = false;
+  bool finished_ = false;
   Clock::time_point start_, last_progress_;
   std::string stop_;
   int exit_code_ = 0;

@@ -55,8 +55,8 @@ std::string bench_scenario_yaml(const BenchScenarioParams& p) {
         << "        - {normal_body: [0, 1, 0], area_m2: 0.6}\n"
         << "    attitude: {euler_lvlh_deg: [0, 0, 45]}\n"
         << "    orbit:\n"
-        << "      elements: {altitude_m: 500e3, e: 0, i_deg: 53, raan_deg: " << raan << ", true_anomaly_deg: " << nu
-        << "}\n";
+        << "      elements: {altitude_m: 500e3, e: 0, i_deg: 53, raan_deg: " << raan
+        << ", true_anomaly_deg: " << nu << "}\n";
     }
   }
   return y.str();

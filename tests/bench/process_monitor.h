@@ -1,5 +1,6 @@
-// Samples the processes started by a launcher (found in /proc by parent pid) at a fixed rate: the peak resident
-// memory (max of VmHWM) and the CPU time of each, grouped by process name (satellite, environment, supervisor).
+// Samples the processes started by a launcher (found in /proc by parent pid) at a fixed rate: the peak
+// resident memory (max of VmHWM) and the CPU time of each, grouped by process name (satellite, environment,
+// supervisor).
 #pragma once
 #include <sys/types.h>
 
@@ -12,17 +13,17 @@
 namespace cs::bench {
 
 struct ProcessSample {
-  std::string name;          // /proc/<pid>/comm
-  long vm_hwm_kib = 0;       // max VmHWM seen (peak resident set, KiB)
-  long rss_anon_kib = 0;     // max RssAnon seen (private anonymous memory, KiB)
-  double cpu_s = 0;          // utime + stime at the last sample
+  std::string name;       // /proc/<pid>/comm
+  long vm_hwm_kib = 0;    // max VmHWM seen (peak resident set, KiB)
+  long rss_anon_kib = 0;  // max RssAnon seen (private anonymous memory, KiB)
+  double cpu_s = 0;       // utime + stime at the last sample
 };
 
 struct RoleSummary {
   int processes = 0;
-  long max_vm_hwm_kib = 0;   // over the processes of this role
+  long max_vm_hwm_kib = 0;  // over the processes of this role
   long max_rss_anon_kib = 0;
-  double cpu_s = 0;          // sum over the processes of this role (last samples)
+  double cpu_s = 0;  // sum over the processes of this role (last samples)
 };
 
 class ProcessMonitor {

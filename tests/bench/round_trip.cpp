@@ -219,7 +219,8 @@ RoundTripResult measure_round_trip(const std::string& self_exe, int domain_id, i
     throw;
   }
   reap(3.0);
-  if (exit_code != 0) throw std::runtime_error("the pong process failed (exit code " + std::to_string(exit_code) + ")");
+  if (exit_code != 0)
+    throw std::runtime_error("the pong process failed (exit code " + std::to_string(exit_code) + ")");
   r.median_us = percentile(r.rtt_us, 50);
   r.p99_us = percentile(r.rtt_us, 99);
   r.max_us = r.rtt_us.empty() ? 0 : *std::max_element(r.rtt_us.begin(), r.rtt_us.end());

@@ -1,7 +1,10 @@
-// Satellite-state reader of the benchmark (see the header). The run's QoS: stream_reader_qos, keyed by sat_id.
+// Satellite-state reader of the benchmark (see the header). The run's QoS: stream_reader_qos, keyed by
+// sat_id.
 #include "step_probe.h"
 
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
 
 #include "SatelliteStatePubSubTypes.h"
 #include "dds/qos_profiles.h"
@@ -33,9 +36,9 @@ void StepProbe::on_data_available(fdds::DataReader* reader) {
   fdds::SampleInfo info;
   while (reader->take_next_sample(&st, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
-    const std::int64_t arrival =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-            .count();
+    const std::int64_t arrival = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count();
     const std::int64_t source = info.source_timestamp.to_ns();
     std::lock_guard<std::mutex> lock(m_);
     ++samples_;
@@ -48,6 +51,10 @@ void StepProbe::on_data_available(fdds::DataReader* reader) {
 }
 
 StepTimes StepProbe::result() const {
+  if (const char* dbg = std::getenv("BENCH_DEBUG_PROBE")) {
+    std::ofstream o(dbg);
+    for (std::size_t k = 0; k < steps_.size(); ++k) o << k << " " << steps_[k].count << " " << steps_[k].latest_source_ns << " " << steps_[k].latest_arrival_ns << "\n";
+  }
   StepTimes r;
   fdds::SubscriptionMatchedStatus sm;
   reader_->get_subscription_matched_status(sm);
@@ -56,11 +63,15 @@ StepTimes StepProbe::result() const {
   r.samples = samples_;
   for (std::size_t k = 0; k < steps_.size(); ++k) {
     const bool full = steps_[k].count == satellites_;
-    if (full) ++r.complete_steps;
+    if (full) {
+      ++r.complete_steps;
+      r.last_full_step = k;
+    }
     if (k == 0 || !full || steps_[k - 1].count != satellites_) continue;
-    r.source_dt_s.push_back(1e-9 * static_cast<double>(steps_[k].latest_source_ns - steps_[k - 1].latest_source_ns));
-    r.arrival_dt_s.push_back(1e-9 *
-                             static_cast<double>(steps_[k].latest_arrival_ns - steps_[k - 1].latest_arrival_ns));
+    r.source_dt_s.push_back(1e-9 *
+                            static_cast<double>(steps_[k].latest_source_ns - steps_[k - 1].latest_source_ns));
+    r.arrival_dt_s.push_back(
+        1e-9 * static_cast<double>(steps_[k].latest_arrival_ns - steps_[k - 1].latest_arrival_ns));
   }
   return r;
 }

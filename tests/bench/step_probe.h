@@ -14,11 +14,13 @@
 namespace cs::bench {
 
 struct StepTimes {
-  std::vector<double> source_dt_s;   // t(k) - t(k-1), t = latest source timestamp of step k over all satellites
+  std::vector<double>
+      source_dt_s;  // t(k) - t(k-1), t = latest source timestamp of step k over all satellites
   std::vector<double> arrival_dt_s;  // the same with the arrival times in this process
   std::uint64_t complete_steps = 0;  // steps whose state arrived from every satellite
   std::uint64_t samples = 0;
   int matched_writers = 0;           // at the end
+  std::uint64_t last_full_step = 0;  // the highest step received from every satellite
 };
 
 class StepProbe : public eprosima::fastdds::dds::DataReaderListener {

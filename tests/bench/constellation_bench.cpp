@@ -1,0 +1,634 @@
+// constellation_bench: measures the distributed simulator (speed, startup, per-step times, memory, CPU)
+// against a single-process propagation of the same models and a Fast DDS round trip, and checks the targets
+// (docs/benchmark.md).
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "bench_scenario.h"
+#include "bench_stats.h"
+#include "process/child_process.h"
+#include "process_monitor.h"
+#include "round_trip.h"
+#include "scenario/scenario_loader.h"
+#include "sim/single_process_run.h"
+#include "step_probe.h"
+
+namespace cs::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+// NASA 42, single process, the reference figures of the targets (simulated seconds per wall second).
+const std::map<int, double> kNasa42{{1, 7100}, {2, 5300}, {10, 1460}, {50, 306}};
+
+struct Options {
+  std::vector<int> sizes{1, 4, 16, 50};
+  double duration_s = 5700;
+  int domain_base = 40;
+  std::string json_path;
+  std::string work_dir;
+  bool keep = false;
+  int rtt_warmup = 100;
+  int rtt_count = 1000;
+  double run_timeout_s = 600;
+  double sample_hz = 20;
+  bool pong = false;
+  int rtt_domain = 0;
+};
+
+struct SizeResult {
+  int n = 0;
+  int domain = 0;
+  bool extra = false;  // run only for the round-trip comparison (N = 2 not asked for)
+  bool ok = false;
+  std::string error;
+  std::string run_dir;
+  // From summary.json.
+  std::uint64_t steps = 0;
+  double wall_s = 0, startup_s = 0, speed = 0;
+  std::string digest;
+  long rhs = 0;
+  // Measured here.
+  double launcher_wall_s = 0;  // fork of the launcher to its exit (start-up, run, shutdown)
+  double cpu_s = 0;            // launcher + every process it reaped (wait4)
+  std::map<std::string, RoleSummary> roles;
+  long monitor_samples = 0;
+  StepTimes probe;
+  double step_mean_us = 0, probe_mean_us = 0, step_p50_us = 0, step_p99_us = 0, step_max_us = 0,
+         arrival_p99_us = 0;
+  // Single process.
+  double single_wall_s = 0, single_speed = 0, single_step_us = 0;
+  std::string single_digest;
+  long single_rhs = 0;
+  bool digest_match = false;
+  double overhead = 0;
+};
+
+double mb(long kib) { return static_cast<double>(kib) * 1024.0 / 1e6; }
+
+std::string fmt(double v, int prec) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(prec) << v;
+  return s.str();
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("/proc/self/exe") : p.string();
+}
+
+std::string hex(long v) {
+  std::ostringstream s;
+  s << std::hex << v;
+  return s.str();
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+std::string make_work_dir(const Options& o) {
+  if (!o.work_dir.empty()) {
+    fs::create_directories(o.work_dir);
+    return fs::canonical(o.work_dir).string();
+  }
+  std::string tmpl = (fs::temp_directory_path() / "constellation_bench-XXXXXX").string();
+  if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("cannot create a temporary folder");
+  return tmpl;
+}
+
+// Starts `constellation run` held at a pipe until the probe and the monitor are in place, measures it, and
+// reads its summary. The launcher's run id begins with its pid in hex, hence the probe's partition "cs.<hex
+// pid>-*".
+void run_distributed(const Options& o, const std::string& yaml_path, const Scenario& sc, SizeResult& r) {
+  const std::string exe = std::string(CS_BIN_DIR) + "/constellation";
+  std::vector<std::string> args{exe,
+                                "run",
+                                yaml_path,
+                                "--out",
+                                r.run_dir,
+                                "--duration",
+                                fmt(o.duration_s, 6),
+                                "--domain",
+                                std::to_string(r.domain),
+                                "--quiet"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string log = r.run_dir + ".launcher.log";
+  const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log_fd < 0) throw std::runtime_error("cannot open " + log);
+  int go[2];
+  if (::pipe2(go, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
+
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    // Only async-signal-safe calls between fork and exec.
+    ::close(go[1]);
+    char c = 0;
+    if (::read(go[0], &c, 1) != 1) _exit(126);
+    ::dup2(log_fd, STDOUT_FILENO);
+    ::dup2(log_fd, STDERR_FILENO);
+    ::execv(argv[0], argv.data());
+    _exit(127);
+  }
+  ::close(go[0]);
+  ::close(log_fd);
+
+  std::optional<StepProbe> probe;
+  try {
+    probe.emplace(r.domain, "cs." + hex(pid) + "-*", static_cast<int>(sc.satellites.size()), sc.steps());
+  } catch (...) {
+    ::close(go[1]);
+    ::waitpid(pid, nullptr, 0);
+    throw;
+  }
+  ProcessMonitor monitor(pid, o.sample_hz);
+  const auto t0 = Clock::now();
+  const char c = 'g';
+  if (::write(go[1], &c, 1) != 1) throw std::runtime_error("cannot start the launcher");
+  ::close(go[1]);
+
+  int status = 0;
+  rusage ru{};
+  bool timed_out = false;
+  for (;;) {
+    const pid_t w = ::wait4(pid, &status, WNOHANG, &ru);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) throw std::runtime_error("wait4 failed");
+    if (!timed_out && Clock::now() - t0 > std::chrono::duration<double>(o.run_timeout_s)) {
+      timed_out = true;
+      ::kill(pid, SIGTERM);  // the launcher stops every process of the run
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  r.launcher_wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  monitor.stop();
+  r.roles = monitor.summary();
+  r.monitor_samples = monitor.samples_taken();
+  r.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+            1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  r.probe = probe->result();
+  probe.reset();
+
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  if (timed_out || code != 0) {
+    std::ostringstream e;
+    e << "constellation run " << (timed_out ? "timed out and was stopped" : "failed") << " (exit code "
+      << code << "); launcher output " << log << ":\n"
+      << tail_lines(log, 12) << "    logs of the processes: " << r.run_dir << "/logs";
+    r.error = e.str();
+    return;
+  }
+  std::ifstream in(r.run_dir + "/summary.json");
+  if (!in) {
+    r.error = "no summary.json in " + r.run_dir;
+    return;
+  }
+  const json j = json::parse(in);
+  r.steps = j.at("steps").get<std::uint64_t>();
+  r.wall_s = j.at("wall_seconds").get<double>();
+  r.startup_s = j.at("startup_wall_seconds").get<double>();
+  r.speed = j.at("sim_seconds_per_wall_second").get<double>();
+  r.digest = j.at("state_digest").get<std::string>();
+  r.rhs = j.value("rhs_evaluations", 0L);
+  r.step_mean_us = r.steps > 0 ? 1e6 * r.wall_s / static_cast<double>(r.steps) : 0;
+  if (!r.probe.source_dt_s.empty()) {
+    std::vector<double> us;
+    for (double d : r.probe.source_dt_s) us.push_back(1e6 * d);
+    r.probe_mean_us = mean_of(us);
+    r.step_p50_us = percentile(us, 50);
+    r.step_p99_us = percentile(us, 99);
+    r.step_max_us = *std::max_element(us.begin(), us.end());
+    std::vector<double> arr;
+    for (double d : r.probe.arrival_dt_s) arr.push_back(1e6 * d);
+    r.arrival_p99_us = percentile(arr, 99);
+  }
+  r.ok = true;
+}
+
+void run_single(const Scenario& sc, SizeResult& r) {
+  const auto t0 = Clock::now();
+  const SingleProcessResult s = run_single_process(sc, CouplingMode::kLockStep);
+  r.single_wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.single_digest = s.state_digest;
+  r.single_rhs = s.rhs_evaluations;
+  r.single_speed = sc.duration_s / r.single_wall_s;
+  r.single_step_us = 1e6 * r.single_wall_s / static_cast<double>(sc.steps());
+}
+
+const RoleSummary& role(const SizeResult& r, const std::string& name) {
+  static const RoleSummary none;
+  auto it = r.roles.find(name);
+  return it == r.roles.end() ? none : it->second;
+}
+
+struct Target {
+  std::string what;
+  std::string measured;
+  std::string limit;
+  std::optional<bool> pass;  // empty: not measured
+};
+
+void print_targets(const std::vector<Target>& targets) {
+  std::cout << "\nTargets\n";
+  for (const auto& t : targets) {
+    const std::string verdict = !t.pass ? "n/a " : (*t.pass ? "PASS" : "MISS");
+    std::cout << "  " << verdict << "  " << std::left << std::setw(52) << t.what << std::right << " measured "
+              << std::setw(12) << t.measured << "  target " << t.limit << "\n";
+  }
+}
+
+int bench_main(const Options& o) {
+  std::vector<int> sizes = o.sizes;
+  std::sort(sizes.begin(), sizes.end());
+  sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
+  for (int n : sizes) {
+    if (n < 1 || n > 999) throw std::runtime_error("sizes must be in 1..999, got " + std::to_string(n));
+  }
+  const bool n2_extra = std::find(sizes.begin(), sizes.end(), 2) == sizes.end();
+  if (n2_extra) sizes.insert(std::upper_bound(sizes.begin(), sizes.end(), 2), 2);
+  if (o.domain_base + static_cast<int>(sizes.size()) > 232)
+    throw std::runtime_error("--domain-base too high");
+
+  const std::string work = make_work_dir(o);
+  const unsigned cores = std::thread::hardware_concurrency();
+  std::cout << "constellation_bench: " << cores << " cores, load average " << load_average()
+            << "; work folder " << work << "\n";
+  std::cout << "scenarios: Walker-like planes at 500 km, i = 53 deg, J2, exponential corotating atmosphere, "
+               "one plate"
+               " + body drag, step 1 s, "
+            << fmt(o.duration_s, 0) << " s simulated, transport shm\n";
+
+  // 1. Round trip first, on an otherwise idle machine.
+  const int rtt_domain = o.domain_base + static_cast<int>(sizes.size());
+  std::cout << "\nround trip: " << o.rtt_warmup << " warm-up + " << o.rtt_count << " measured, domain "
+            << rtt_domain << " ..." << std::flush;
+  const RoundTripResult rtt = measure_round_trip(self_exe(), rtt_domain, o.rtt_warmup, o.rtt_count);
+  std::cout << " median " << fmt(rtt.median_us, 1) << " us, p99 " << fmt(rtt.p99_us, 1) << " us, max "
+            << fmt(rtt.max_us, 0) << " us, " << rtt.timeouts << " timeouts\n";
+
+  // 2. Each size: the distributed run, then the same scenario in this process.
+  std::vector<SizeResult> results;
+  bool failed = false;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    SizeResult r;
+    r.n = sizes[i];
+    r.domain = o.domain_base + static_cast<int>(i);
+    r.extra = n2_extra && r.n == 2;
+    r.run_dir = work + "/run-" + std::to_string(r.n);
+    BenchScenarioParams p;
+    p.satellites = r.n;
+    p.duration_s = o.duration_s;
+    p.domain_id = r.domain;
+    const std::string yaml_path = work + "/bench-" + std::to_string(r.n) + ".yaml";
+    const std::string yaml = bench_scenario_yaml(p);
+    std::ofstream(yaml_path) << yaml;
+    ScenarioOverrides ov;
+    ov.duration_s = o.duration_s;
+    ov.domain_id = r.domain;
+    const Scenario sc = load_scenario_text(yaml, yaml_path, ov);
+    std::cout << "N = " << std::setw(2) << r.n << ": " << r.n + 2 << " processes, " << plane_count(r.n)
+              << " planes, domain " << r.domain << " ..." << std::flush;
+    run_distributed(o, yaml_path, sc, r);
+    if (!r.ok) {
+      std::cout << " FAILED\n" << r.error << "\n";
+      failed = true;
+      results.push_back(r);
+      continue;
+    }
+    std::cout << " distributed " << fmt(r.wall_s, 2) << " s (+" << fmt(r.startup_s, 2) << " s start-up)"
+              << std::flush;
+    run_single(sc, r);
+    r.digest_match = !r.digest.empty() && r.digest == r.single_digest;
+    r.overhead = r.wall_s / r.single_wall_s;
+    std::cout << ", single process " << fmt(r.single_wall_s, 2) << " s, digest "
+              << (r.digest_match ? "MATCH" : "MISMATCH") << "\n";
+    if (!r.digest_match) {
+      std::cout << "  distributed " << r.digest << "\n  single      " << r.single_digest << "\n";
+      failed = true;
+    }
+    results.push_back(r);
+  }
+
+  // 3. Tables.
+  std::cout << "\nSpeed and step times (stepping only; start-up separate)\n";
+  std::cout << "     N  procs   sim s/wall s  single-proc  overhead  start-up s   step mean us  step p50 us  "
+               "step p99 us"
+               "  step max us  single step us  digest\n";
+  for (const auto& r : results) {
+    std::cout << std::setw(6) << r.n << std::setw(7) << r.n + 2;
+    if (!r.ok) {
+      std::cout << "   FAILED\n";
+      continue;
+    }
+    std::cout << std::setw(15) << fmt(r.speed, 0) << std::setw(13) << fmt(r.single_speed, 0) << std::setw(9)
+              << fmt(r.overhead, 2) << "x" << std::setw(12) << fmt(r.startup_s, 2) << std::setw(15)
+              << fmt(r.step_mean_us, 1) << std::setw(13) << fmt(r.step_p50_us, 1) << std::setw(13)
+              << fmt(r.step_p99_us, 1) << std::setw(13) << fmt(r.step_max_us, 0) << std::setw(16)
+              << fmt(r.single_step_us, 1) << "  " << (r.digest_match ? "MATCH" : "MISMATCH")
+              << (r.extra ? "  (*)" : "") << "\n";
+  }
+  std::cout << "\nMemory and CPU (peak resident = max VmHWM sampled at " << fmt(o.sample_hz, 0)
+            << " Hz; MB = 1e6 bytes)\n";
+  std::cout
+      << "     N   satellite peak MB  (anon MB)   environment MB  supervisor MB  launcher MB   CPU s total"
+         "   CPU s sats  CPU s env  CPU s sup  CPU us/step  wall s total\n";
+  for (const auto& r : results) {
+    std::cout << std::setw(6) << r.n;
+    if (!r.ok) {
+      std::cout << "   FAILED\n";
+      continue;
+    }
+    const auto& sat = role(r, "satellite");
+    const auto& env = role(r, "environment");
+    const auto& sup = role(r, "supervisor");
+    const auto& lau = role(r, "launcher");
+    std::cout << std::setw(20) << fmt(mb(sat.max_vm_hwm_kib), 1) << std::setw(11)
+              << ("(" + fmt(mb(sat.max_rss_anon_kib), 1) + ")") << std::setw(17)
+              << fmt(mb(env.max_vm_hwm_kib), 1) << std::setw(15) << fmt(mb(sup.max_vm_hwm_kib), 1)
+              << std::setw(13) << fmt(mb(lau.max_vm_hwm_kib), 1) << std::setw(14) << fmt(r.cpu_s, 2)
+              << std::setw(13) << fmt(sat.cpu_s, 2) << std::setw(11) << fmt(env.cpu_s, 2) << std::setw(11)
+              << fmt(sup.cpu_s, 2) << std::setw(13)
+              << fmt(1e6 * r.cpu_s / static_cast<double>(std::max<std::uint64_t>(r.steps, 1)), 0)
+              << std::setw(14) << fmt(r.launcher_wall_s, 2) << "\n";
+  }
+  if (n2_extra) std::cout << "(*) N = 2 is run for the round-trip comparison even when not asked for.\n";
+  std::cout
+      << "Step p50/p99/max: differences between consecutive steps of the latest source timestamp of the "
+         "satellites'\nstates, read by an extra DDS reader in this process (one more subscriber per state "
+         "writer: a small extra cost).\nStep mean: wall_seconds / steps of summary.json. CPU s total: the "
+         "launcher and every process it reaped (wait4),\nstart-up and shutdown included; the per-role CPU is "
+         "sampled (up to 1/"
+      << fmt(o.sample_hz, 0) << " s short per process).\n";
+  for (const auto& r : results) {
+    if (r.ok && r.probe.complete_steps < r.steps + 1) {
+      std::cout << "note: N = " << r.n << ": the probe saw " << r.probe.complete_steps << " of "
+                << r.steps + 1 << " steps complete (matched " << r.probe.matched_writers << " writers)\n";
+    }
+  }
+
+  // 4. Cost growth.
+  std::vector<double> xs, ys, ys_single;
+  for (const auto& r : results) {
+    if (!r.ok) continue;
+    xs.push_back(r.n);
+    ys.push_back(r.step_mean_us);
+    ys_single.push_back(r.single_step_us);
+  }
+  const LineFit fit = fit_line(xs, ys);
+  const LineFit fit_single = fit_line(xs, ys_single);
+  std::cout << "\nCost growth (mean wall per step vs N, least squares over N =";
+  for (double x : xs) std::cout << " " << x;
+  std::cout << ")\n";
+  if (fit.valid) {
+    std::cout << "  distributed:    " << fmt(fit.intercept, 1) << " us + " << fmt(fit.slope, 2)
+              << " us per satellite per step\n";
+    std::cout << "  single process: " << fmt(fit_single.intercept, 1) << " us + " << fmt(fit_single.slope, 2)
+              << " us per satellite per step\n";
+  }
+  for (std::size_t i = 1; i < results.size(); ++i) {
+    const auto& a = results[i - 1];
+    const auto& b = results[i];
+    if (!a.ok || !b.ok) continue;
+    std::cout << "  N " << a.n << " -> " << b.n << ": "
+              << fmt((b.step_mean_us - a.step_mean_us) / (b.n - a.n), 2)
+              << " us per added satellite per step\n";
+  }
+
+  // 5. Targets and the NASA 42 baseline.
+  auto find = [&](int n) -> const SizeResult* {
+    for (const auto& r : results) {
+      if (r.n == n && r.ok) return &r;
+    }
+    return nullptr;
+  };
+  std::vector<Target> targets;
+  for (int n : {1, 2, 4}) {
+    const SizeResult* r = find(n);
+    if (r == nullptr && n != 2 && std::find(sizes.begin(), sizes.end(), n) == sizes.end()) continue;
+    targets.push_back({"speed at N = " + std::to_string(n) + " (sim s per wall s)",
+                       r ? fmt(r->speed, 0) + "x" : "-", ">= 5000x",
+                       r ? std::optional<bool>(r->speed >= 5000) : std::nullopt});
+  }
+  {
+    const SizeResult* r = find(16);
+    targets.push_back({"speed at N = 16", r ? fmt(r->speed, 0) + "x" : "-", ">= 1000x",
+                       r ? std::optional<bool>(r->speed >= 1000) : std::nullopt});
+  }
+  {
+    const SizeResult* r = find(50);
+    targets.push_back({"speed at N = 50 (NASA 42: 306x)", r ? fmt(r->speed, 0) + "x" : "-", ">= 306x",
+                       r ? std::optional<bool>(r->speed >= 306) : std::nullopt});
+  }
+  {
+    const SizeResult* r = find(16);
+    targets.push_back({"distribution overhead at N = 16 (distributed/single)",
+                       r ? fmt(r->overhead, 2) + "x" : "-", "<= 1.5x",
+                       r ? std::optional<bool>(r->overhead <= 1.5) : std::nullopt});
+  }
+  {
+    long worst = 0;
+    int at = 0;
+    for (const auto& r : results) {
+      if (r.ok && role(r, "satellite").max_vm_hwm_kib > worst) {
+        worst = role(r, "satellite").max_vm_hwm_kib;
+        at = r.n;
+      }
+    }
+    targets.push_back({"peak resident per satellite process (worst N = " + std::to_string(at) + ")",
+                       fmt(mb(worst), 1) + " MB", "<= 60 MB",
+                       worst > 0 ? std::optional<bool>(mb(worst) <= 60.0) : std::nullopt});
+  }
+  {
+    const SizeResult* r = find(2);
+    const double limit = 3 * rtt.median_us;
+    targets.push_back({"mean step at N = 2 vs 3 x round-trip median",
+                       r ? fmt(r->step_mean_us, 1) + " us" : "-", "<= " + fmt(limit, 1) + " us",
+                       r ? std::optional<bool>(r->step_mean_us <= limit) : std::nullopt});
+    if (r != nullptr) {
+      targets.push_back({"  (p99 step at N = 2 vs 3 x round-trip p99, info)", fmt(r->step_p99_us, 1) + " us",
+                         "<= " + fmt(3 * rtt.p99_us, 1) + " us",
+                         std::optional<bool>(r->step_p99_us <= 3 * rtt.p99_us)});
+    }
+  }
+  print_targets(targets);
+
+  std::cout << "\nBaseline: NASA 42 (one process), sim s per wall s\n";
+  std::cout << "     N       42   distributed   (ratio)   single-proc   (ratio)\n";
+  for (const auto& [n, v] : kNasa42) {
+    const SizeResult* r = find(n);
+    std::cout << std::setw(6) << n << std::setw(9) << fmt(v, 0);
+    if (r == nullptr) {
+      std::cout << "   (N = " << n << " not run)\n";
+      continue;
+    }
+    std::cout << std::setw(14) << fmt(r->speed, 0) << std::setw(10) << ("(" + fmt(r->speed / v, 2) + ")")
+              << std::setw(14) << fmt(r->single_speed, 0) << std::setw(10)
+              << ("(" + fmt(r->single_speed / v, 2) + ")") << "\n";
+  }
+
+  // 6. JSON.
+  if (!o.json_path.empty()) {
+    json j;
+    j["machine"] = {{"cores", cores}, {"load_average_at_start", load_average()}};
+    j["options"] = {{"sizes", o.sizes},   {"duration_s", o.duration_s},   {"step_s", 1.0},
+                    {"transport", "shm"}, {"domain_base", o.domain_base}, {"sample_hz", o.sample_hz}};
+    j["round_trip"] = {{"warmup", o.rtt_warmup},   {"measured", rtt.rtt_us.size()},
+                       {"timeouts", rtt.timeouts}, {"median_us", rtt.median_us},
+                       {"p99_us", rtt.p99_us},     {"max_us", rtt.max_us},
+                       {"domain", rtt_domain}};
+    json runs = json::array();
+    for (const auto& r : results) {
+      json x;
+      x["satellites"] = r.n;
+      x["processes"] = r.n + 2;
+      x["domain"] = r.domain;
+      x["only_for_round_trip_comparison"] = r.extra;
+      x["ok"] = r.ok;
+      if (!r.ok) {
+        x["error"] = r.error;
+        runs.push_back(x);
+        continue;
+      }
+      x["steps"] = r.steps;
+      x["distributed"] = {{"wall_s", r.wall_s},
+                          {"startup_s", r.startup_s},
+                          {"sim_seconds_per_wall_second", r.speed},
+                          {"launcher_wall_s", r.launcher_wall_s},
+                          {"step_mean_us", r.step_mean_us},
+                          {"probe_step_mean_us", r.probe_mean_us},
+                          {"step_p50_us", r.step_p50_us},
+                          {"step_p99_us", r.step_p99_us},
+                          {"step_max_us", r.step_max_us},
+                          {"step_p99_arrival_us", r.arrival_p99_us},
+                          {"probe_complete_steps", r.probe.complete_steps},
+                          {"probe_samples", r.probe.samples},
+                          {"probe_last_full_step", r.probe.last_full_step},
+                          {"probe_matched_writers", r.probe.matched_writers},
+                          {"cpu_s_total", r.cpu_s},
+                          {"rhs_evaluations", r.rhs},
+                          {"state_digest", r.digest}};
+      json mem = json::object();
+      for (const auto& [name, s] : r.roles) {
+        mem[name] = {{"processes", s.processes},
+                     {"peak_vm_hwm_mb", mb(s.max_vm_hwm_kib)},
+                     {"peak_rss_anon_mb", mb(s.max_rss_anon_kib)},
+                     {"cpu_s_sampled", s.cpu_s}};
+      }
+      x["processes_by_role"] = mem;
+      x["monitor_samples"] = r.monitor_samples;
+      x["single_process"] = {{"wall_s", r.single_wall_s},
+                             {"sim_seconds_per_wall_second", r.single_speed},
+                             {"step_mean_us", r.single_step_us},
+                             {"rhs_evaluations", r.single_rhs},
+                             {"state_digest", r.single_digest}};
+      x["digest_match"] = r.digest_match;
+      x["distribution_overhead"] = r.overhead;
+      runs.push_back(x);
+    }
+    j["runs"] = runs;
+    j["cost_growth"] = {{"distributed_us_per_satellite_per_step", fit.slope},
+                        {"distributed_intercept_us", fit.intercept},
+                        {"single_process_us_per_satellite_per_step", fit_single.slope},
+                        {"single_process_intercept_us", fit_single.intercept}};
+    json tj = json::array();
+    for (const auto& t : targets) {
+      tj.push_back({{"target", t.what},
+                    {"measured", t.measured},
+                    {"limit", t.limit},
+                    {"result", !t.pass ? "n/a" : (*t.pass ? "PASS" : "MISS")}});
+    }
+    j["targets"] = tj;
+    j["nasa42_baseline"] = {{"1", 7100}, {"2", 5300}, {"10", 1460}, {"50", 306}};
+    std::ofstream out(o.json_path);
+    if (!out) throw std::runtime_error("cannot write " + o.json_path);
+    out << j.dump(2) << "\n";
+    std::cout << "\nresults written to " << o.json_path << "\n";
+  }
+
+  if (failed) {
+    std::cout << "\nconstellation_bench: errors (see above); the work folder is kept: " << work << "\n";
+    return 1;
+  }
+  if (o.keep || !o.work_dir.empty()) {
+    std::cout << "work folder kept: " << work << "\n";
+  } else {
+    std::error_code ec;
+    fs::remove_all(work, ec);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace cs::bench
+
+int main(int argc, char** argv) {
+  cs::bench::Options o;
+  CLI::App app{
+      "constellation_bench: speed, start-up, per-step times, memory and CPU of `constellation run` at "
+      "several "
+      "constellation sizes, against the same models in one process and a Fast DDS round trip "
+      "(docs/benchmark.md)"};
+  app.add_option("--sizes", o.sizes, "numbers of satellites, comma-separated (N = 2 is always added)")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--duration", o.duration_s, "simulated seconds per run (step 1 s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--domain-base", o.domain_base, "DDS domain of the first size; the others follow")
+      ->check(CLI::Range(0, 200))
+      ->capture_default_str();
+  app.add_option("--json", o.json_path, "also write the results to this JSON file");
+  app.add_option("--work-dir", o.work_dir,
+                 "folder for scenarios and run results (kept; default: a temporary one)");
+  app.add_flag("--keep", o.keep, "keep the temporary work folder");
+  app.add_option("--rtt-warmup", o.rtt_warmup, "round trips before the measured ones")->capture_default_str();
+  app.add_option("--rtt-count", o.rtt_count, "measured round trips")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--run-timeout", o.run_timeout_s, "seconds after which a run is stopped as failed")
+      ->capture_default_str();
+  app.add_option("--sample-hz", o.sample_hz, "rate of the /proc memory sampling")
+      ->check(CLI::Range(1.0, 200.0))
+      ->capture_default_str();
+  app.add_flag("--pong", o.pong, "internal: the echo side of the round trip")->group("");
+  app.add_option("--rtt-domain", o.rtt_domain, "internal: domain of --pong")->group("");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (o.pong) return cs::bench::run_pong(o.rtt_domain);
+    return cs::bench::bench_main(o);
+  } catch (const std::exception& e) {
+    std::cerr << "constellation_bench: " << e.what() << std::endl;
+    return 1;
+  }
+}
