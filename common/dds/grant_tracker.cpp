@@ -10,7 +10,8 @@ bool GrantTracker::accept(const constellation::RunControl& rc) {
   }
   if (rc.grant_number() < next_grant_) return true;  // duplicate (transient-local replay): already held
   if (rc.grant_number() != next_grant_) {
-    error_ = "grant " + std::to_string(next_grant_) + " missing (received " + std::to_string(rc.grant_number()) + ")";
+    error_ = "grant " + std::to_string(next_grant_) + " missing (received " +
+             std::to_string(rc.grant_number()) + ")";
     return false;
   }
   ++next_grant_;
@@ -25,7 +26,8 @@ bool GrantTracker::accept(const constellation::RunControl& rc) {
   return true;
 }
 
-std::vector<constellation::FailureCommand> GrantTracker::failures_at(std::uint64_t k, const std::string& sat_id) const {
+std::vector<constellation::FailureCommand> GrantTracker::failures_at(std::uint64_t k,
+                                                                     const std::string& sat_id) const {
   std::vector<constellation::FailureCommand> out;
   for (const auto& f : failures_) {
     if (f.effective_step() == k && f.sat_id().to_string() == sat_id) out.push_back(f);

@@ -1,4 +1,5 @@
-// QoS of the run's topics: reliable everywhere; keep-all for per-step streams; instance limits sized to the run.
+// QoS of the run's topics: reliable everywhere; keep-all for per-step streams; instance limits sized to the
+// run.
 #include "dds/qos_profiles.h"
 
 namespace cs::dds {

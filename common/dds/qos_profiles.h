@@ -7,7 +7,8 @@
 
 namespace cs::dds {
 
-// Samples a stream writer keeps for repairs per instance (steps a reader may lag behind and still be repaired).
+// Samples a stream writer keeps for repairs per instance (steps a reader may lag behind and still be
+// repaired).
 inline constexpr int kStreamDepth = 1000;
 
 eprosima::fastdds::dds::DataWriterQos stream_writer_qos();

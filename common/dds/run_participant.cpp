@@ -3,9 +3,9 @@
 
 #include <stdexcept>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "dds/topic_names.h"
 
@@ -117,15 +117,15 @@ fdds::Subscriber* RunParticipant::subscriber(const std::string& partition) {
   return sub;
 }
 
-fdds::DataWriter* RunParticipant::writer(fdds::Topic* t, const fdds::DataWriterQos& q, const std::string& partition,
-                                         fdds::DataWriterListener* l) {
+fdds::DataWriter* RunParticipant::writer(fdds::Topic* t, const fdds::DataWriterQos& q,
+                                         const std::string& partition, fdds::DataWriterListener* l) {
   fdds::DataWriter* w = publisher(partition)->create_datawriter(t, q, l);
   if (w == nullptr) throw std::runtime_error("cannot create a writer on " + t->get_name());
   return w;
 }
 
-fdds::DataReader* RunParticipant::reader(fdds::Topic* t, const fdds::DataReaderQos& q, const std::string& partition,
-                                         fdds::DataReaderListener* l) {
+fdds::DataReader* RunParticipant::reader(fdds::Topic* t, const fdds::DataReaderQos& q,
+                                         const std::string& partition, fdds::DataReaderListener* l) {
   fdds::DataReader* r = subscriber(partition)->create_datareader(t, q, l);
   if (r == nullptr) throw std::runtime_error("cannot create a reader on " + t->get_name());
   return r;

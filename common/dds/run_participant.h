@@ -23,7 +23,7 @@ namespace fdds = eprosima::fastdds::dds;
 struct ParticipantOptions {
   int domain_id = 0;
   Transport transport = Transport::kShm;
-  std::string name;           // participant name, e.g. "satellite/sat-1"
+  std::string name;                // participant name, e.g. "satellite/sat-1"
   int expected_participants = 16;  // sizes UDP initial-peer probing on loopback (TOOLCHAIN.md §9)
   double lease_duration_s = 3.0;   // a dead process is noticed by its peers after this long
 };

@@ -11,13 +11,20 @@ namespace cs::dds {
 
 using eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
 
+void wait_on(fdds::WaitSet& ws, std::chrono::milliseconds timeout) {
+  fdds::ConditionSeq active;
+  ws.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout.count() / 1000),
+                                                 static_cast<uint32_t>((timeout.count() % 1000) * 1000000)));
+}
+
 std::string participant_name(const std::string& process_name, const std::string& run_id) {
   return process_name + "@" + run_id;
 }
 
 std::string process_of_participant(const std::string& pname, const std::string& run_id) {
   const std::string suffix = "@" + run_id;
-  if (pname.size() <= suffix.size() || pname.compare(pname.size() - suffix.size(), suffix.size(), suffix) != 0) {
+  if (pname.size() <= suffix.size() ||
+      pname.compare(pname.size() - suffix.size(), suffix.size(), suffix) != 0) {
     return "";
   }
   return pname.substr(0, pname.size() - suffix.size());
@@ -92,8 +99,8 @@ void ServiceNode::publish_status(constellation::ProcessPhase phase, std::uint64_
   publish_status(s);
 }
 
-void ServiceNode::publish_event(constellation::Severity sev, const std::string& code, const std::string& message,
-                                std::uint64_t step, double t_s) {
+void ServiceNode::publish_event(constellation::Severity sev, const std::string& code,
+                                const std::string& message, std::uint64_t step, double t_s) {
   constellation::Event e;
   e.source(name_);
   e.step(step);

@@ -3,12 +3,14 @@
 // the run-control reader with its grant tracker, and one GuardCondition that wakes its WaitSet on any of it.
 #pragma once
 #include <atomic>
+#include <chrono>
 #include <mutex>
 #include <set>
 #include <string>
 #include <vector>
 
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
 #include "Event.h"
@@ -22,8 +24,8 @@ namespace cs::dds {
 
 class ServiceNode : public fdds::DomainParticipantListener {
  public:
-  ServiceNode(const Scenario& sc, std::string process_name, constellation::ProcessRole role, std::string run_id,
-              std::string scenario_digest);
+  ServiceNode(const Scenario& sc, std::string process_name, constellation::ProcessRole role,
+              std::string run_id, std::string scenario_digest);
   ~ServiceNode() override;
 
   RunParticipant& dds() { return *dds_; }
@@ -41,7 +43,8 @@ class ServiceNode : public fdds::DomainParticipantListener {
   std::set<std::string> present_peers();
 
   void publish_status(constellation::ProcessStatus& s);  // fills name, role, run id, digest
-  void publish_status(constellation::ProcessPhase phase, std::uint64_t step, double t_s, const std::string& detail);
+  void publish_status(constellation::ProcessPhase phase, std::uint64_t step, double t_s,
+                      const std::string& detail);
   void publish_event(constellation::Severity sev, const std::string& code, const std::string& message,
                      std::uint64_t step, double t_s);
 
@@ -69,6 +72,9 @@ class ServiceNode : public fdds::DomainParticipantListener {
   std::set<std::string> present_;
   std::vector<std::string> lost_;
 };
+
+// Blocks on a WaitSet until one of its conditions triggers or the timeout passes.
+void wait_on(fdds::WaitSet& ws, std::chrono::milliseconds timeout);
 
 // Participant name of a process of a run, and its inverse (empty when it belongs to another run).
 std::string participant_name(const std::string& process_name, const std::string& run_id);

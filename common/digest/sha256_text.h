@@ -1,4 +1,5 @@
-// SHA-256 of a byte string as lowercase hex (scenario fingerprints: every process of a run must load the same).
+// SHA-256 of a byte string as lowercase hex (scenario fingerprints: every process of a run must load the
+// same).
 #pragma once
 #include <string>
 

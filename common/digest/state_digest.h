@@ -1,8 +1,9 @@
-// The run's state digest: SHA-256 over every satellite's state at every step in a canonical byte format, so that
-// determinism can be checked without any other tool.
+// The run's state digest: SHA-256 over every satellite's state at every step in a canonical byte format, so
+// that determinism can be checked without any other tool.
 //
 // Canonical format. Per satellite, a SHA-256 over its records for steps 0..K in order, each record
-//   u64 step | f64 t_s | f64 r_eci_m[3] | f64 v_eci_m_s[3] | f64 q_body_to_eci[w,x,y,z] | f64 omega_body_rad_s[3]
+//   u64 step | f64 t_s | f64 r_eci_m[3] | f64 v_eci_m_s[3] | f64 q_body_to_eci[w,x,y,z] | f64
+//   omega_body_rad_s[3]
 // all little-endian IEEE-754 (120 bytes). The run digest is the SHA-256 over, for each satellite in ascending
 // byte order of its id, the id's bytes, one 0x00 byte and its 32-byte digest.
 #pragma once

@@ -1,4 +1,5 @@
-// Aerodynamic acceleration of flat plates plus an attitude-independent body drag — MODELS.md §4 ([AERO] eq. 5–8).
+// Aerodynamic acceleration of flat plates plus an attitude-independent body drag — MODELS.md §4 ([AERO] eq.
+// 5–8).
 #pragma once
 #include <vector>
 
@@ -12,20 +13,21 @@ struct AeroPlate {
 };
 
 struct AeroProperties {
-  double epsilon = 0.1;      // fraction of molecules reflected specularly
-  double eta = 0.1;          // ν / V
-  double body_cd = 2.2;      // drag coefficient of the central body
-  double body_area_m2 = 0;   // S0
+  double epsilon = 0.1;     // fraction of molecules reflected specularly
+  double eta = 0.1;         // ν / V
+  double body_cd = 2.2;     // drag coefficient of the central body
+  double body_area_m2 = 0;  // S0
   std::vector<AeroPlate> plates;
 };
 
 // Acceleration (ECI) of the spacecraft for density ρ, velocity relative to the atmosphere v_rel (ECI) and the
-// body-to-ECI rotation. Eq. 5 for each plate with c = |e_v·n| on the face meeting the flow, plus the body drag
-// f0 = −½ C_D ρ V² S0/m e_v.
+// body-to-ECI rotation. Eq. 5 for each plate with c = |e_v·n| on the face meeting the flow, plus the body
+// drag f0 = −½ C_D ρ V² S0/m e_v.
 Vec3 aero_accel_eci(const AeroProperties& p, double mass_kg, double density_kg_m3, const Vec3& v_rel_eci_m_s,
                     const Mat3& body_to_eci);
 
-// [AERO] eq. 8: LVLH force per unit k = ρV²S/m of a plate at angle θ ∈ [0, π/2] between the plane and the flow.
+// [AERO] eq. 8: LVLH force per unit k = ρV²S/m of a plate at angle θ ∈ [0, π/2] between the plane and the
+// flow.
 double aero_p(double theta_rad, double epsilon, double eta);
 double aero_g(double theta_rad, double epsilon, double eta);
 

@@ -1,5 +1,5 @@
-// The environment as plain models (no DDS): what the environment service evaluates for one satellite at t_k, and
-// the constants every satellite's integrator uses — MODELS.md §11, ARCHITECTURE.md "Coupling".
+// The environment as plain models (no DDS): what the environment service evaluates for one satellite at t_k,
+// and the constants every satellite's integrator uses — MODELS.md §11, ARCHITECTURE.md "Coupling".
 #pragma once
 #include "math/vector_types.h"
 #include "models/atmosphere_model.h"

@@ -1,5 +1,6 @@
-// ECI translational dynamics R̈ = a(t, R, Ṙ) integrated by SUNDIALS ARKODE (ARKStep, explicit adaptive Runge–Kutta)
-// — MODELS.md §2. ARKStep, not ERKStep: SUNDIALS 6.4.1's ERKStep mistakes some tables for FSAL (TOOLCHAIN.md §6).
+// ECI translational dynamics R̈ = a(t, R, Ṙ) integrated by SUNDIALS ARKODE (ARKStep, explicit adaptive
+// Runge–Kutta) — MODELS.md §2. ARKStep, not ERKStep: SUNDIALS 6.4.1's ERKStep mistakes some tables for FSAL
+// (TOOLCHAIN.md §6).
 #pragma once
 #include <functional>
 #include <memory>
@@ -24,13 +25,15 @@ using AccelerationFn = std::function<Vec3(double t_s, const Vec3& r_eci_m, const
 
 class OrbitPropagator {
  public:
-  OrbitPropagator(const IntegratorSettings& settings, double t0_s, const StateVector& s0_eci, AccelerationFn accel);
+  OrbitPropagator(const IntegratorSettings& settings, double t0_s, const StateVector& s0_eci,
+                  AccelerationFn accel);
   ~OrbitPropagator();
   OrbitPropagator(const OrbitPropagator&) = delete;
   OrbitPropagator& operator=(const OrbitPropagator&) = delete;
 
-  // Integrates to exactly t_s. Each call restarts the method at the current state (ARKStepReset), so the inputs
-  // captured by the acceleration function may change between calls (piecewise-constant environment samples).
+  // Integrates to exactly t_s. Each call restarts the method at the current state (ARKStepReset), so the
+  // inputs captured by the acceleration function may change between calls (piecewise-constant environment
+  // samples).
   void advance_to(double t_s);
   // Replaces the state (e.g. a test resetting the orbit); keeps the settings.
   void reset(double t_s, const StateVector& s_eci);

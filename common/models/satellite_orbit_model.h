@@ -1,6 +1,7 @@
-// One satellite's translational motion for a lock-step run: gravity evaluated continuously inside the integrator,
-// the environment sample of t_k held over [t_k, t_{k+1}] (density corrected along the step with the sample's
-// scale height), attitude held fixed relative to LVLH — MODELS.md §2, §4; ARCHITECTURE.md "Coupling".
+// One satellite's translational motion for a lock-step run: gravity evaluated continuously inside the
+// integrator, the environment sample of t_k held over [t_k, t_{k+1}] (density corrected along the step with
+// the sample's scale height), attitude held fixed relative to LVLH — MODELS.md §2, §4; ARCHITECTURE.md
+// "Coupling".
 #pragma once
 #include <memory>
 #include <string>
@@ -20,8 +21,8 @@ struct SpacecraftConfig {
 
 class SatelliteOrbitModel {
  public:
-  SatelliteOrbitModel(const SpacecraftConfig& sc, const EnvironmentConfig& env, const IntegratorSettings& integ,
-                      double t0_s, const StateVector& s0_eci);
+  SatelliteOrbitModel(const SpacecraftConfig& sc, const EnvironmentConfig& env,
+                      const IntegratorSettings& integ, double t0_s, const StateVector& s0_eci);
 
   // Integrates from the current time to t_next_s with the environment sample taken at the current time.
   void advance(const EnvironmentSampleData& sample_at_tk, double t_next_s);
@@ -30,7 +31,7 @@ class SatelliteOrbitModel {
 
   double t_s() const { return prop_->t_s(); }
   StateVector state() const { return prop_->state(); }
-  Quat q_body_to_eci() const;    // attitude held in LVLH
+  Quat q_body_to_eci() const;     // attitude held in LVLH
   Vec3 omega_body_rad_s() const;  // the LVLH rate seen in body axes
   long rhs_evaluations() const { return prop_->rhs_evaluations(); }
   const SpacecraftConfig& spacecraft() const { return sc_; }

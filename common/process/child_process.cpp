@@ -19,7 +19,8 @@ std::string ChildProcess::describe_exit() const {
   return "exited with code " + std::to_string(exit_code);
 }
 
-ChildProcess spawn_child(const std::string& name, const std::vector<std::string>& argv, const std::string& log_path) {
+ChildProcess spawn_child(const std::string& name, const std::vector<std::string>& argv,
+                         const std::string& log_path) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);

@@ -1,8 +1,8 @@
 // Child processes of the launcher: started with their own log file, in their own process group, and told to
 // terminate when the launcher dies (PR_SET_PDEATHSIG), so that no process is ever left behind.
 #pragma once
-#include <string>
 #include <sys/types.h>
+#include <string>
 #include <vector>
 
 namespace cs {
@@ -12,14 +12,15 @@ struct ChildProcess {
   std::string log_path;  // stdout and stderr go here
   pid_t pid = -1;
   bool running = false;
-  int exit_code = -1;    // valid when !running and !signaled
+  int exit_code = -1;  // valid when !running and !signaled
   bool signaled = false;
   int signal = 0;
   std::string describe_exit() const;  // "exited with code 1" / "was killed by signal 9 (Killed)"
 };
 
 // Starts argv[0] (a path) with arguments; throws std::runtime_error when it cannot.
-ChildProcess spawn_child(const std::string& name, const std::vector<std::string>& argv, const std::string& log_path);
+ChildProcess spawn_child(const std::string& name, const std::vector<std::string>& argv,
+                         const std::string& log_path);
 
 // Last n lines of a text file (for error reports).
 std::string tail_lines(const std::string& path, int n);

@@ -1,5 +1,6 @@
 // Command-line options shared by the run's processes (satellite, environment, supervisor): which scenario,
-// which run, and the overrides that `constellation run` passes on, so that every process loads the same thing.
+// which run, and the overrides that `constellation run` passes on, so that every process loads the same
+// thing.
 #pragma once
 #include <string>
 
@@ -20,7 +21,8 @@ inline void add_service_args(CLI::App& app, ServiceArgs& a) {
   app.add_option("--scenario", a.scenario_path, "scenario YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--run-id", a.run_id, "identifier of the run (every process of one run uses the same)");
   app.add_option("--domain", a.overrides.domain_id, "DDS domain id (overrides run.domain_id)");
-  app.add_option("--duration", a.overrides.duration_s, "simulated duration in seconds (overrides duration_s)");
+  app.add_option("--duration", a.overrides.duration_s,
+                 "simulated duration in seconds (overrides duration_s)");
   app.add_option("--realtime", a.overrides.realtime_factor, "pace at this multiple of real time (0 = batch)");
   app.add_option("--transport", a.transport_name, "DDS transport: shm | udp-localhost | udp")
       ->check(CLI::IsMember({"shm", "udp-localhost", "udp"}));

@@ -12,7 +12,8 @@ namespace cs {
 
 class ScenarioError : public std::runtime_error {
  public:
-  ScenarioError(const std::string& file, int line, int column, const std::string& key, const std::string& what);
+  ScenarioError(const std::string& file, int line, int column, const std::string& key,
+                const std::string& what);
   const std::string& file() const { return file_; }
   int line() const { return line_; }      // 1-based; 0 when unknown
   int column() const { return column_; }  // 1-based; 0 when unknown

@@ -1,6 +1,6 @@
 // The same models as a distributed run, propagated in one process without DDS: the reference of the
-// multi-process tests (identical digests in lock-step coupling), of the coupling-error measurement (continuous
-// environment) and of the benchmark's distribution overhead.
+// multi-process tests (identical digests in lock-step coupling), of the coupling-error measurement
+// (continuous environment) and of the benchmark's distribution overhead.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -18,14 +18,16 @@ enum class CouplingMode {
 };
 
 struct SingleProcessResult {
-  std::string state_digest;                     // same definition as summary.json's state_digest
+  std::string state_digest;                      // same definition as summary.json's state_digest
   std::map<std::string, StateVector> final_eci;  // by satellite id
   long rhs_evaluations = 0;
   double wall_s = 0;
 };
 
-using StateObserver = std::function<void(std::uint64_t step, const std::string& sat_id, const StateVector& s)>;
+using StateObserver =
+    std::function<void(std::uint64_t step, const std::string& sat_id, const StateVector& s)>;
 
-SingleProcessResult run_single_process(const Scenario& sc, CouplingMode mode, const StateObserver& observe = {});
+SingleProcessResult run_single_process(const Scenario& sc, CouplingMode mode,
+                                       const StateObserver& observe = {});
 
 }  // namespace cs

@@ -6,7 +6,8 @@
 
 int main(int argc, char** argv) {
   cs::block_shutdown_signals();
-  CLI::App app{"constellation: distributed spacecraft-constellation simulator (every satellite its own process)"};
+  CLI::App app{
+      "constellation: distributed spacecraft-constellation simulator (every satellite its own process)"};
   app.require_subcommand(1);
   cs::RunCommandOptions run;
   std::string validate_scenario;

@@ -1,16 +1,16 @@
-// `constellation run SCENARIO`: validates, makes the result folder, starts supervisor, environment and one process
-// per satellite (each with its own log), shows progress, and stops everything cleanly on Ctrl-C or when any
-// process dies — naming it and showing the tail of its log. No process is left behind.
+// `constellation run SCENARIO`: validates, makes the result folder, starts supervisor, environment and one
+// process per satellite (each with its own log), shows progress, and stops everything cleanly on Ctrl-C or
+// when any process dies — naming it and showing the tail of its log. No process is left behind.
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <condition_variable>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -57,8 +57,8 @@ std::string make_run_id() {
   return s.str();
 }
 
-// Child exits collected by a reaper thread that wakes the launcher's WaitSet. The thread shares its state through
-// a shared_ptr, so that the launcher may go away while the thread still waits (it never returns).
+// Child exits collected by a reaper thread that wakes the launcher's WaitSet. The thread shares its state
+// through a shared_ptr, so that the launcher may go away while the thread still waits (it never returns).
 class Reaper {
  public:
   explicit Reaper(fdds::GuardCondition& wake) : shared_(std::make_shared<Shared>()) { shared_->wake = &wake; }
@@ -131,11 +131,18 @@ class Launcher {
 
  private:
   std::vector<std::string> common_args(const std::string& exe) const {
-    std::vector<std::string> a{exe, "--scenario", fs::absolute(o_.scenario).string(), "--run-id", run_id_,
-                               "--domain", std::to_string(sc_.run.domain_id), "--transport",
+    std::vector<std::string> a{exe,
+                               "--scenario",
+                               fs::absolute(o_.scenario).string(),
+                               "--run-id",
+                               run_id_,
+                               "--domain",
+                               std::to_string(sc_.run.domain_id),
+                               "--transport",
                                to_string(sc_.run.transport)};
     if (o_.duration_s) a.insert(a.end(), {"--duration", std::to_string(*o_.duration_s)});
-    if (o_.debug_jitter_us) a.insert(a.end(), {"--debug-publish-jitter-us", std::to_string(*o_.debug_jitter_us)});
+    if (o_.debug_jitter_us)
+      a.insert(a.end(), {"--debug-publish-jitter-us", std::to_string(*o_.debug_jitter_us)});
     return a;
   }
 
@@ -186,8 +193,9 @@ class Launcher {
     po.name = "constellation@" + run_id_;
     po.expected_participants = static_cast<int>(sc_.satellites.size()) + 8;
     dds_ = std::make_unique<dds::RunParticipant>(po, run_id_);
-    status_reader_ = dds_->reader(dds_->topic<constellation::ProcessStatusPubSubType>(dds::kProcessStatusTopic),
-                                  dds::latched_reader_qos(false, static_cast<int>(sc_.satellites.size()) + 16));
+    status_reader_ =
+        dds_->reader(dds_->topic<constellation::ProcessStatusPubSubType>(dds::kProcessStatusTopic),
+                     dds::latched_reader_qos(false, static_cast<int>(sc_.satellites.size()) + 16));
     waitset_.attach_condition(wake_);
     auto& c = status_reader_->get_statuscondition();
     c.set_enabled_statuses(fdds::StatusMask::data_available());
@@ -230,7 +238,8 @@ class Launcher {
   }
 
   void wait_children(double seconds) {
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
     while (any_running() && Clock::now() < deadline) {
       fdds::ConditionSeq active;
       waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 100000000));
@@ -246,7 +255,8 @@ class Launcher {
     while (status_reader_->take_next_sample(&st, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || st.run_id().to_string() != run_id_) continue;
       if (st.role() == constellation::ROLE_SATELLITE) sat_step_[st.name().to_string()] = st.step();
-      if (st.role() == constellation::ROLE_SATELLITE && st.wall_s() > 0) last_wall_ = std::max(last_wall_, st.wall_s());
+      if (st.role() == constellation::ROLE_SATELLITE && st.wall_s() > 0)
+        last_wall_ = std::max(last_wall_, st.wall_s());
     }
   }
 
@@ -295,7 +305,8 @@ class Launcher {
                 << (i == 0 ? "" : " (after the first failure)") << "; last lines of " << c.log_path << ":\n"
                 << tail_lines(c.log_path, 8);
     }
-    std::cerr << "constellation: run failed; all processes stopped; logs in " << out_dir_ << "/logs" << std::endl;
+    std::cerr << "constellation: run failed; all processes stopped; logs in " << out_dir_ << "/logs"
+              << std::endl;
     return 1;
   }
 
@@ -307,8 +318,8 @@ class Launcher {
       wake_.set_trigger_value(false);
       if (shutdown_requested()) {
         end_progress_line();
-        std::cerr << "constellation: interrupted (signal " << shutdown_signal_number() << "); stopping every process"
-                  << std::endl;
+        std::cerr << "constellation: interrupted (signal " << shutdown_signal_number()
+                  << "); stopping every process" << std::endl;
         stop_all();
         return 130;
       }
@@ -346,13 +357,15 @@ class Launcher {
     }
     nlohmann::json j = nlohmann::json::parse(in);
     if (j.value("status", "") != "completed") {
-      std::cerr << "constellation: run " << j.value("status", "?") << ": " << j.value("reason", "") << std::endl;
+      std::cerr << "constellation: run " << j.value("status", "?") << ": " << j.value("reason", "")
+                << std::endl;
       return 1;
     }
     if (!o_.quiet) {
       std::cout << "constellation: completed " << j["steps"] << " steps (" << j["sim_seconds"].get<double>()
-                << " s simulated) in " << j["wall_seconds"].get<double>() << " s wall: "
-                << std::llround(j["sim_seconds_per_wall_second"].get<double>()) << "x real time\n"
+                << " s simulated) in " << j["wall_seconds"].get<double>()
+                << " s wall: " << std::llround(j["sim_seconds_per_wall_second"].get<double>())
+                << "x real time\n"
                 << "constellation: state_digest " << j["state_digest"].get<std::string>() << "\n"
                 << "constellation: results in " << out_dir_ << " (summary.json, logs/)" << std::endl;
     }
@@ -378,13 +391,16 @@ class Launcher {
 }  // namespace
 
 void add_run_command(CLI::App& app, RunCommandOptions& o) {
-  auto* cmd = app.add_subcommand("run", "run a scenario: one process per satellite plus environment and supervisor");
+  auto* cmd =
+      app.add_subcommand("run", "run a scenario: one process per satellite plus environment and supervisor");
   cmd->add_option("scenario", o.scenario, "scenario YAML file")->required();
   cmd->add_option("--out", o.out_dir, "result folder (default results/<name>-<time>)");
   cmd->add_option("--duration", o.duration_s, "simulated seconds (shortens or lengthens the scenario)");
-  cmd->add_option("--realtime", o.realtime, "pace the run at this multiple of real time (default: as fast as possible)");
+  cmd->add_option("--realtime", o.realtime,
+                  "pace the run at this multiple of real time (default: as fast as possible)");
   cmd->add_option("--domain", o.domain_id, "DDS domain id (default: run.domain_id of the scenario)");
-  cmd->add_option("--transport", o.transport, "DDS transport: shm (default) | udp-localhost | udp (multi-host)")
+  cmd->add_option("--transport", o.transport,
+                  "DDS transport: shm (default) | udp-localhost | udp (multi-host)")
       ->check(CLI::IsMember({"shm", "udp-localhost", "udp"}));
   cmd->add_option("--debug-publish-jitter-us", o.debug_jitter_us,
                   "debug: random delay up to N µs before each state publication (determinism tests)");

@@ -1,5 +1,5 @@
-// Environment responder: the reply is computed in the reader's listener (no hand-off to another thread), which
-// keeps one step of the lock-step loop close to one DDS round trip.
+// Environment responder: the reply is computed in the reader's listener (no hand-off to another thread),
+// which keeps one step of the lock-step loop close to one DDS round trip.
 #include "environment_service.h"
 
 #include <chrono>
@@ -95,8 +95,7 @@ class EnvironmentService : public fdds::DataReaderListener {
         node_.publish_status(constellation::PROC_READY, 0, 0, "");
       }
       if (!ready && Clock::now() > deadline) return fail("satellites not matched within 120 s", 1);
-      fdds::ConditionSeq active;
-      waitset_.wait(active, eprosima::fastrtps::Duration_t(1, 0));
+      dds::wait_on(waitset_, std::chrono::milliseconds(1000));
       node_.clear_wake();
       if (shutdown_requested()) return 128 + shutdown_signal_number();
       if (!node_.drain_run_control()) return fail("run control: " + node_.grants().error(), 4);

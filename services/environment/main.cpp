@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   cs::resolve_transport(args);
   try {
     const cs::Scenario sc = cs::load_scenario(args.scenario_path, args.overrides);
-    cs::EnvironmentServiceOptions o{args.run_id, cs::scenario_fingerprint(args.scenario_path, args.overrides)};
+    cs::EnvironmentServiceOptions o{args.run_id,
+                                    cs::scenario_fingerprint(args.scenario_path, args.overrides)};
     return cs::run_environment_service(sc, o);
   } catch (const std::exception& e) {
     std::cerr << "environment: " << e.what() << std::endl;

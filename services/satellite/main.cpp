@@ -1,4 +1,5 @@
-// satellite: one spacecraft of a run as its own process (started by `constellation run`, or by hand on any host).
+// satellite: one spacecraft of a run as its own process (started by `constellation run`, or by hand on any
+// host).
 #include <iostream>
 
 #include "process/service_args.h"
@@ -21,7 +22,8 @@ int main(int argc, char** argv) {
       std::cerr << "satellite: no satellite '" << sat_id << "' in " << args.scenario_path << std::endl;
       return 2;
     }
-    cs::SatelliteServiceOptions o{sat_id, args.run_id, cs::scenario_fingerprint(args.scenario_path, args.overrides)};
+    cs::SatelliteServiceOptions o{sat_id, args.run_id,
+                                  cs::scenario_fingerprint(args.scenario_path, args.overrides)};
     return cs::run_satellite_service(sc, o);
   } catch (const std::exception& e) {
     std::cerr << "satellite " << sat_id << ": " << e.what() << std::endl;

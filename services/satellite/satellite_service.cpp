@@ -53,14 +53,17 @@ class SatelliteService : public fdds::DataReaderListener {
   SatelliteService(const Scenario& sc, const SatelliteServiceOptions& o)
       : sc_(sc),
         spec_(*sc.find(o.sat_id)),
-        node_(sc, dds::satellite_process_name(o.sat_id), constellation::ROLE_SATELLITE, o.run_id, o.scenario_digest),
-        jitter_(sc.run.debug_publish_jitter_us, sc.run.seed ^ std::hash<std::string>{}(o.sat_id) ^
-                                                    static_cast<std::uint64_t>(Clock::now().time_since_epoch().count())) {
+        node_(sc, dds::satellite_process_name(o.sat_id), constellation::ROLE_SATELLITE, o.run_id,
+              o.scenario_digest),
+        jitter_(sc.run.debug_publish_jitter_us,
+                sc.run.seed ^ std::hash<std::string>{}(o.sat_id) ^
+                    static_cast<std::uint64_t>(Clock::now().time_since_epoch().count())) {
     auto& d = node_.dds();
     state_writer_ = d.writer(d.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic),
                              dds::stream_writer_qos());
-    sample_reader_ = d.reader(d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
-                              dds::stream_reader_qos(1), dds::satellite_partition(o.run_id, o.sat_id), this);
+    sample_reader_ =
+        d.reader(d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
+                 dds::stream_reader_qos(1), dds::satellite_partition(o.run_id, o.sat_id), this);
     model_reader_ = d.reader(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
                              dds::latched_reader_qos(false, 1));
     waitset_.attach_condition(node_.wake());
@@ -68,7 +71,8 @@ class SatelliteService : public fdds::DataReaderListener {
     rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
     waitset_.attach_condition(*rc_cond_);
     model_cond_ = &model_reader_->get_statuscondition();
-    model_cond_->set_enabled_statuses(fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+    model_cond_->set_enabled_statuses(fdds::StatusMask::data_available()
+                                      << fdds::StatusMask::subscription_matched());
     waitset_.attach_condition(*model_cond_);
     writer_cond_ = &state_writer_->get_statuscondition();
     writer_cond_->set_enabled_statuses(fdds::StatusMask::publication_matched());
@@ -96,9 +100,7 @@ class SatelliteService : public fdds::DataReaderListener {
  private:
   // Blocks on the WaitSet (never polls); returns false when a stop condition holds (message in stop_).
   bool wait_once(std::chrono::milliseconds timeout) {
-    fdds::ConditionSeq active;
-    waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout.count() / 1000),
-                                                          static_cast<uint32_t>((timeout.count() % 1000) * 1000000)));
+    dds::wait_on(waitset_, timeout);
     node_.clear_wake();
     if (shutdown_requested()) {
       stop_ = "stopped by signal " + std::to_string(shutdown_signal_number());
@@ -183,8 +185,8 @@ class SatelliteService : public fdds::DataReaderListener {
       if (!wait_once(std::chrono::milliseconds(1000))) return fail(stop_);
     }
     if (node_.grants().total_steps() != sc_.steps()) {
-      return fail("the supervisor runs " + std::to_string(node_.grants().total_steps()) + " steps, this scenario " +
-                  std::to_string(sc_.steps()));
+      return fail("the supervisor runs " + std::to_string(node_.grants().total_steps()) +
+                  " steps, this scenario " + std::to_string(sc_.steps()));
     }
     return 0;
   }

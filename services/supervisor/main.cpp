@@ -9,7 +9,8 @@
 
 int main(int argc, char** argv) {
   cs::block_shutdown_signals();
-  CLI::App app{"supervisor: starts a run when every process is ready, grants steps, ends it, writes summary.json"};
+  CLI::App app{
+      "supervisor: starts a run when every process is ready, grants steps, ends it, writes summary.json"};
   cs::ServiceArgs args;
   cs::SupervisorServiceOptions o;
   o.out_dir = ".";

@@ -29,7 +29,9 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 class SupervisorService {
  public:
   SupervisorService(const Scenario& sc, const SupervisorServiceOptions& o)
-      : sc_(sc), opts_(o), node_(sc, "supervisor", constellation::ROLE_SUPERVISOR, o.run_id, o.scenario_digest) {
+      : sc_(sc),
+        opts_(o),
+        node_(sc, "supervisor", constellation::ROLE_SUPERVISOR, o.run_id, o.scenario_digest) {
     auto& d = node_.dds();
     const int n = static_cast<int>(sc.satellites.size()) + 16;
     status_reader_ = d.reader(d.topic<constellation::ProcessStatusPubSubType>(dds::kProcessStatusTopic),
@@ -52,15 +54,17 @@ class SupervisorService {
     if (!wait_ready()) return abort_run(stop_);
     started_ = Clock::now();
     outcome_.startup_wall_s = std::chrono::duration<double>(started_ - launched_).count();
-    std::cout << "supervisor: all " << expected_.size() << " processes ready after " << outcome_.startup_wall_s
-              << " s; running " << sc_.steps() << " steps" << std::endl;
+    std::cout << "supervisor: all " << expected_.size() << " processes ready after "
+              << outcome_.startup_wall_s << " s; running " << sc_.steps() << " steps" << std::endl;
     const std::uint64_t K = sc_.steps();
     const bool paced = sc_.run.realtime_factor > 0;
-    const std::uint64_t window = paced ? static_cast<std::uint64_t>(std::max(1, sc_.run.grant_window_steps)) : K;
+    const std::uint64_t window =
+        paced ? static_cast<std::uint64_t>(std::max(1, sc_.run.grant_window_steps)) : K;
     std::uint64_t next_first = 0;
     auto release_time = [&](std::uint64_t first) {
-      return started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                            static_cast<double>(first) * sc_.step_s / std::max(sc_.run.realtime_factor, 1e-9)));
+      return started_ +
+             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                 static_cast<double>(first) * sc_.step_s / std::max(sc_.run.realtime_factor, 1e-9)));
     };
     auto last_report = Clock::now();
     for (;;) {
@@ -112,9 +116,7 @@ class SupervisorService {
   }
 
   bool wait_once(std::chrono::milliseconds timeout) {
-    fdds::ConditionSeq active;
-    waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout.count() / 1000),
-                                                          static_cast<uint32_t>((timeout.count() % 1000) * 1000000)));
+    dds::wait_on(waitset_, timeout);
     node_.clear_wake();
     if (shutdown_requested()) {
       stop_ = "supervisor stopped by signal " + std::to_string(shutdown_signal_number());
@@ -183,8 +185,8 @@ class SupervisorService {
       grant_writer_->get_publication_matched_status(pm);
       if (missing.empty() && pm.current_count >= static_cast<int>(expected_.size())) return true;
       if (Clock::now() > deadline) {
-        stop_ = "not every process became ready within " + std::to_string(static_cast<int>(opts_.start_timeout_s)) +
-                " s; missing:";
+        stop_ = "not every process became ready within " +
+                std::to_string(static_cast<int>(opts_.start_timeout_s)) + " s; missing:";
         for (const auto& m : missing) stop_ += " " + m;
         return false;
       }
@@ -205,8 +207,8 @@ class SupervisorService {
     st.t_s(t);
     st.wall_s(seconds_since(started_));
     node_.publish_status(st);
-    std::cout << "supervisor: t = " << t << " s of " << sc_.duration_s << " s, " << t / std::max(st.wall_s(), 1e-9)
-              << "x real time" << std::endl;
+    std::cout << "supervisor: t = " << t << " s of " << sc_.duration_s << " s, "
+              << t / std::max(st.wall_s(), 1e-9) << "x real time" << std::endl;
   }
 
   int abort_run(const std::string& why) {
@@ -230,10 +232,10 @@ class SupervisorService {
     const auto deadline = Clock::now() + std::chrono::seconds(5);
     while (Clock::now() < deadline) {
       auto present = node_.present_peers();
-      bool any = std::any_of(present.begin(), present.end(), [&](const std::string& p) { return expected_.count(p); });
+      bool any = std::any_of(present.begin(), present.end(),
+                             [&](const std::string& p) { return expected_.count(p); });
       if (!any) return;
-      fdds::ConditionSeq active;
-      waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 200000000));
+      dds::wait_on(waitset_, std::chrono::milliseconds(200));
       node_.clear_wake();
       if (shutdown_requested()) return;
     }

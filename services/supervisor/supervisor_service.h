@@ -1,6 +1,6 @@
 // The supervisor process: starts the run when every expected process is ready, grants windows of steps (the
-// whole run in batch mode, paced windows with --realtime), watches every process's liveliness and status, ends
-// the run and writes summary.json with the state digest (ARCHITECTURE.md "Time", "Grants").
+// whole run in batch mode, paced windows with --realtime), watches every process's liveliness and status,
+// ends the run and writes summary.json with the state digest (ARCHITECTURE.md "Time", "Grants").
 #pragma once
 #include <string>
 
@@ -11,7 +11,7 @@ namespace cs {
 struct SupervisorServiceOptions {
   std::string run_id;
   std::string scenario_digest;
-  std::string out_dir;         // summary.json goes here
+  std::string out_dir;  // summary.json goes here
   double start_timeout_s = 120;
 };
 

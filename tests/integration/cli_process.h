@@ -13,9 +13,9 @@ namespace cs::test {
 struct CliRun {
   pid_t pid = -1;
   std::string output_path;
-  int exit_code = -1;   // after wait()
+  int exit_code = -1;  // after wait()
   bool signaled = false;
-  double seconds = 0;   // from start to exit
+  double seconds = 0;  // from start to exit
 };
 
 CliRun start_cli(const std::vector<std::string>& args, const std::string& output_path);

@@ -1,5 +1,5 @@
-// Robustness of the launcher: kill -9 of a satellite mid-run is detected and named within 5 s and no process is
-// left; Ctrl-C stops everything; a bad scenario is refused before any process starts.
+// Robustness of the launcher: kill -9 of a satellite mid-run is detected and named within 5 s and no process
+// is left; Ctrl-C stops everything; a bad scenario is refused before any process starts.
 #include <signal.h>
 #include <unistd.h>
 
@@ -28,7 +28,8 @@ std::vector<pid_t> wait_for_children(pid_t launcher, std::size_t n) {
 
 TEST(Launcher, KillNineOfASatelliteIsDetectedAndNothingIsLeft) {
   const std::string out = temp_dir("crash");
-  CliRun r = start_cli({"run", kDefault, "--out", out, "--realtime", "50", "--domain", "66"}, out + "/cli.log");
+  CliRun r =
+      start_cli({"run", kDefault, "--out", out, "--realtime", "50", "--domain", "66"}, out + "/cli.log");
   auto kids = wait_for_children(r.pid, 5);
   ASSERT_EQ(kids.size(), 5u);
   std::this_thread::sleep_for(std::chrono::seconds(2));
@@ -49,7 +50,8 @@ TEST(Launcher, KillNineOfASatelliteIsDetectedAndNothingIsLeft) {
 
 TEST(Launcher, InterruptStopsEveryProcess) {
   const std::string out = temp_dir("sigint");
-  CliRun r = start_cli({"run", kDefault, "--out", out, "--realtime", "20", "--domain", "67"}, out + "/cli.log");
+  CliRun r =
+      start_cli({"run", kDefault, "--out", out, "--realtime", "20", "--domain", "67"}, out + "/cli.log");
   auto kids = wait_for_children(r.pid, 5);
   ASSERT_EQ(kids.size(), 5u);
   std::this_thread::sleep_for(std::chrono::seconds(2));

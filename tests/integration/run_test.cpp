@@ -1,6 +1,6 @@
-// Multi-process runs: a 3-satellite run agrees bit for bit with the single-process propagation of the same models
-// (and with the continuous-environment reference within the coupling error); two runs give identical state
-// digests also with random publication delays, another start order and another transport.
+// Multi-process runs: a 3-satellite run agrees bit for bit with the single-process propagation of the same
+// models (and with the continuous-environment reference within the coupling error); two runs give identical
+// state digests also with random publication delays, another start order and another transport.
 #include <gtest/gtest.h>
 
 #include <cmath>

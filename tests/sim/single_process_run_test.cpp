@@ -1,5 +1,5 @@
-// The single-process reference: deterministic, and its lock-step coupling error against a continuously evaluated
-// environment is small and shrinks with the macro step (ARCHITECTURE.md "Coupling").
+// The single-process reference: deterministic, and its lock-step coupling error against a continuously
+// evaluated environment is small and shrinks with the macro step (ARCHITECTURE.md "Coupling").
 #include "sim/single_process_run.h"
 
 #include <gtest/gtest.h>
@@ -13,9 +13,11 @@ std::string pair_yaml(double step_s, double duration_s) {
   return R"(
 name: coupling
 epoch: "2012-01-01T00:00:00Z"
-step_s: )" + std::to_string(step_s) +
+step_s: )" +
+         std::to_string(step_s) +
          R"(
-duration_s: )" + std::to_string(duration_s) +
+duration_s: )" +
+         std::to_string(duration_s) +
          R"(
 environment:
   atmosphere: {model: exponential}
@@ -43,8 +45,8 @@ TEST(SingleProcessRun, SameScenarioGivesBitIdenticalDigest) {
   EXPECT_EQ(r1.state_digest.size(), 64u);
 }
 
-// Lock-step (sample held over the step) against continuous evaluation over one orbit: the position difference is
-// the coupling error. With the scale-height correction it is far below the drag displacement itself.
+// Lock-step (sample held over the step) against continuous evaluation over one orbit: the position difference
+// is the coupling error. With the scale-height correction it is far below the drag displacement itself.
 TEST(SingleProcessRun, CouplingErrorIsSmallAndShrinksWithStep) {
   double err[2];
   const double steps[2] = {10.0, 1.0};
