@@ -30,7 +30,7 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts) {
   q.name(opts.name.c_str());
   auto& disc = q.wire_protocol().builtin.discovery_config;
   disc.leaseDuration = seconds(opts.lease_duration_s);
-  disc.leaseDuration_announcementperiod = seconds(opts.lease_duration_s / 3.0);
+  disc.leaseDuration_announcementperiod = seconds(opts.lease_duration_s / 5.0);
 
   switch (opts.transport) {
     case Transport::kShm: {

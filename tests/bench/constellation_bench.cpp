@@ -51,6 +51,7 @@ struct Options {
   int domain_base = 40;
   std::string json_path;
   std::string work_dir;
+  std::string bin_dir = CS_BIN_DIR;
   bool keep = false;
   int rtt_warmup = 100;
   int rtt_count = 1000;
@@ -58,6 +59,9 @@ struct Options {
   double sample_hz = 20;
   bool pong = false;
   int rtt_domain = 0;
+  bool no_step_probe = false;
+  bool probe = false;
+  ProbeOptions probe_opts;
 };
 
 struct SizeResult {
@@ -129,7 +133,7 @@ std::string make_work_dir(const Options& o) {
 // reads its summary. The launcher's run id begins with its pid in hex, hence the probe's partition "cs.<hex
 // pid>-*".
 void run_distributed(const Options& o, const std::string& yaml_path, const Scenario& sc, SizeResult& r) {
-  const std::string exe = std::string(CS_BIN_DIR) + "/constellation";
+  const std::string exe = o.bin_dir + "/constellation";
   std::vector<std::string> args{exe,
                                 "run",
                                 yaml_path,
@@ -164,13 +168,21 @@ void run_distributed(const Options& o, const std::string& yaml_path, const Scena
   ::close(go[0]);
   ::close(log_fd);
 
-  std::optional<StepProbe> probe;
-  try {
-    probe.emplace(r.domain, "cs." + hex(pid) + "-*", static_cast<int>(sc.satellites.size()), sc.steps());
-  } catch (...) {
-    ::close(go[1]);
-    ::waitpid(pid, nullptr, 0);
-    throw;
+  std::optional<ProbeProcess> probe;
+  if (!o.no_step_probe) {
+    try {
+      ProbeOptions po;
+      po.domain_id = r.domain;
+      po.partition = "cs." + hex(pid) + "-*";
+      po.satellites = static_cast<int>(sc.satellites.size());
+      po.steps = sc.steps();
+      po.out_path = r.run_dir + ".probe.txt";
+      probe.emplace(self_exe(), po);
+    } catch (...) {
+      ::close(go[1]);
+      ::waitpid(pid, nullptr, 0);
+      throw;
+    }
   }
   ProcessMonitor monitor(pid, o.sample_hz);
   const auto t0 = Clock::now();
@@ -197,8 +209,12 @@ void run_distributed(const Options& o, const std::string& yaml_path, const Scena
   r.monitor_samples = monitor.samples_taken();
   r.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
             1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-  r.probe = probe->result();
-  probe.reset();
+  if (probe) {
+    r.probe = probe->finish();
+    probe.reset();
+  } else {
+    r.probe.error = "--no-step-probe";
+  }
 
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   if (timed_out || code != 0) {
@@ -222,6 +238,7 @@ void run_distributed(const Options& o, const std::string& yaml_path, const Scena
   r.digest = j.at("state_digest").get<std::string>();
   r.rhs = j.value("rhs_evaluations", 0L);
   r.step_mean_us = r.steps > 0 ? 1e6 * r.wall_s / static_cast<double>(r.steps) : 0;
+  if (!r.probe.ok) std::cout << " (" << r.probe.error << "; no step percentiles)" << std::flush;
   if (!r.probe.source_dt_s.empty()) {
     std::vector<double> us;
     for (double d : r.probe.source_dt_s) us.push_back(1e6 * d);
@@ -318,7 +335,8 @@ int bench_main(const Options& o) {
     ov.domain_id = r.domain;
     const Scenario sc = load_scenario_text(yaml, yaml_path, ov);
     std::cout << "N = " << std::setw(2) << r.n << ": " << r.n + 2 << " processes, " << plane_count(r.n)
-              << " planes, domain " << r.domain << " ..." << std::flush;
+              << (plane_count(r.n) == 1 ? " plane" : " planes") << ", domain " << r.domain << " ..."
+              << std::flush;
     run_distributed(o, yaml_path, sc, r);
     if (!r.ok) {
       std::cout << " FAILED\n" << r.error << "\n";
@@ -351,12 +369,13 @@ int bench_main(const Options& o) {
       std::cout << "   FAILED\n";
       continue;
     }
+    const bool has_steps = !r.probe.source_dt_s.empty();
     std::cout << std::setw(15) << fmt(r.speed, 0) << std::setw(13) << fmt(r.single_speed, 0) << std::setw(9)
               << fmt(r.overhead, 2) << "x" << std::setw(12) << fmt(r.startup_s, 2) << std::setw(15)
-              << fmt(r.step_mean_us, 1) << std::setw(13) << fmt(r.step_p50_us, 1) << std::setw(13)
-              << fmt(r.step_p99_us, 1) << std::setw(13) << fmt(r.step_max_us, 0) << std::setw(16)
-              << fmt(r.single_step_us, 1) << "  " << (r.digest_match ? "MATCH" : "MISMATCH")
-              << (r.extra ? "  (*)" : "") << "\n";
+              << fmt(r.step_mean_us, 1) << std::setw(13) << (has_steps ? fmt(r.step_p50_us, 1) : "-")
+              << std::setw(13) << (has_steps ? fmt(r.step_p99_us, 1) : "-") << std::setw(13)
+              << (has_steps ? fmt(r.step_max_us, 0) : "-") << std::setw(16) << fmt(r.single_step_us, 1)
+              << "  " << (r.digest_match ? "MATCH" : "MISMATCH") << (r.extra ? "  (*)" : "") << "\n";
   }
   std::cout << "\nMemory and CPU (peak resident = max VmHWM sampled at " << fmt(o.sample_hz, 0)
             << " Hz; MB = 1e6 bytes)\n";
@@ -391,7 +410,7 @@ int bench_main(const Options& o) {
          "sampled (up to 1/"
       << fmt(o.sample_hz, 0) << " s short per process).\n";
   for (const auto& r : results) {
-    if (r.ok && r.probe.complete_steps < r.steps + 1) {
+    if (r.ok && r.probe.ok && r.probe.complete_steps < r.steps + 1) {
       std::cout << "note: N = " << r.n << ": the probe saw " << r.probe.complete_steps << " of "
                 << r.steps + 1 << " steps complete (matched " << r.probe.matched_writers << " writers)\n";
     }
@@ -475,7 +494,7 @@ int bench_main(const Options& o) {
     targets.push_back({"mean step at N = 2 vs 3 x round-trip median",
                        r ? fmt(r->step_mean_us, 1) + " us" : "-", "<= " + fmt(limit, 1) + " us",
                        r ? std::optional<bool>(r->step_mean_us <= limit) : std::nullopt});
-    if (r != nullptr) {
+    if (r != nullptr && !r->probe.source_dt_s.empty()) {
       targets.push_back({"  (p99 step at N = 2 vs 3 x round-trip p99, info)", fmt(r->step_p99_us, 1) + " us",
                          "<= " + fmt(3 * rtt.p99_us, 1) + " us",
                          std::optional<bool>(r->step_p99_us <= 3 * rtt.p99_us)});
@@ -533,7 +552,6 @@ int bench_main(const Options& o) {
                           {"step_p99_arrival_us", r.arrival_p99_us},
                           {"probe_complete_steps", r.probe.complete_steps},
                           {"probe_samples", r.probe.samples},
-                          {"probe_last_full_step", r.probe.last_full_step},
                           {"probe_matched_writers", r.probe.matched_writers},
                           {"cpu_s_total", r.cpu_s},
                           {"rhs_evaluations", r.rhs},
@@ -612,6 +630,12 @@ int main(int argc, char** argv) {
   app.add_option("--work-dir", o.work_dir,
                  "folder for scenarios and run results (kept; default: a temporary one)");
   app.add_flag("--keep", o.keep, "keep the temporary work folder");
+  app.add_option(
+         "--bin-dir", o.bin_dir,
+         "folder of constellation, satellite, environment and supervisor (e.g. a copy, so that a rebuild "
+         "during the benchmark cannot disturb it)")
+      ->check(CLI::ExistingDirectory)
+      ->capture_default_str();
   app.add_option("--rtt-warmup", o.rtt_warmup, "round trips before the measured ones")->capture_default_str();
   app.add_option("--rtt-count", o.rtt_count, "measured round trips")
       ->check(CLI::PositiveNumber)
@@ -621,11 +645,20 @@ int main(int argc, char** argv) {
   app.add_option("--sample-hz", o.sample_hz, "rate of the /proc memory sampling")
       ->check(CLI::Range(1.0, 200.0))
       ->capture_default_str();
+  app.add_flag("--no-step-probe", o.no_step_probe,
+               "no DDS reader on the state stream (no step percentiles; measures the probe's own cost)");
   app.add_flag("--pong", o.pong, "internal: the echo side of the round trip")->group("");
   app.add_option("--rtt-domain", o.rtt_domain, "internal: domain of --pong")->group("");
+  app.add_flag("--probe", o.probe, "internal: the per-step timing probe of a run")->group("");
+  app.add_option("--probe-domain", o.probe_opts.domain_id, "internal")->group("");
+  app.add_option("--probe-partition", o.probe_opts.partition, "internal")->group("");
+  app.add_option("--probe-satellites", o.probe_opts.satellites, "internal")->group("");
+  app.add_option("--probe-steps", o.probe_opts.steps, "internal")->group("");
+  app.add_option("--probe-out", o.probe_opts.out_path, "internal")->group("");
   CLI11_PARSE(app, argc, argv);
   try {
     if (o.pong) return cs::bench::run_pong(o.rtt_domain);
+    if (o.probe) return cs::bench::run_probe_child(o.probe_opts);
     return cs::bench::bench_main(o);
   } catch (const std::exception& e) {
     std::cerr << "constellation_bench: " << e.what() << std::endl;

@@ -25,11 +25,13 @@ bool read_text(const std::string& path, std::string& out) {
 }
 
 // Fields of /proc/<pid>/stat after the parenthesised comm (which may contain spaces): index 0 is the state.
-bool stat_fields(pid_t pid, std::vector<std::string>& fields) {
+bool stat_fields(pid_t pid, std::string& comm, std::vector<std::string>& fields) {
   std::string text;
   if (!read_text("/proc/" + std::to_string(pid) + "/stat", text)) return false;
+  const auto open = text.find('(');
   const auto close = text.rfind(')');
-  if (close == std::string::npos) return false;
+  if (open == std::string::npos || close == std::string::npos || close < open) return false;
+  comm = text.substr(open + 1, close - open - 1);
   std::istringstream in(text.substr(close + 1));
   fields.clear();
   std::string f;
@@ -58,25 +60,22 @@ void ProcessMonitor::stop() {
 
 bool ProcessMonitor::sample(pid_t pid, ProcessSample& s, bool is_launcher) {
   std::vector<std::string> f;
-  if (!stat_fields(pid, f)) return false;
+  std::string comm;
+  if (!stat_fields(pid, comm, f)) return false;
   // A zombie's status no longer has the memory lines; keep what was seen before.
   if (f[0] == "Z") return false;
   std::string status;
   if (!read_text("/proc/" + std::to_string(pid) + "/status", status)) return false;
+  const std::string name = is_launcher ? "launcher" : comm;
+  if (name != s.name) {
+    // First sight, or the child has exec'd since (between fork and exec it is still a copy of the launcher).
+    s = ProcessSample{};
+    s.name = name;
+  }
   static const double tick = static_cast<double>(::sysconf(_SC_CLK_TCK));
   s.cpu_s = static_cast<double>(std::atol(f[11].c_str()) + std::atol(f[12].c_str())) / tick;
   s.vm_hwm_kib = std::max(s.vm_hwm_kib, status_kib(status, "VmHWM:"));
   s.rss_anon_kib = std::max(s.rss_anon_kib, status_kib(status, "RssAnon:"));
-  if (s.name.empty()) {
-    if (is_launcher) {
-      s.name = "launcher";
-    } else {
-      std::string comm;
-      read_text("/proc/" + std::to_string(pid) + "/comm", comm);
-      while (!comm.empty() && (comm.back() == '\n' || comm.back() == ' ')) comm.pop_back();
-      s.name = comm;
-    }
-  }
   return true;
 }
 
@@ -92,7 +91,8 @@ void ProcessMonitor::scan_for_children() {
       std::lock_guard<std::mutex> lock(m_);
       if (procs_.count(static_cast<pid_t>(pid))) continue;
     }
-    if (!stat_fields(static_cast<pid_t>(pid), f)) continue;
+    std::string comm;
+    if (!stat_fields(static_cast<pid_t>(pid), comm, f)) continue;
     if (std::atol(f[1].c_str()) != parent_) continue;  // f[1] is the ppid
     ProcessSample s;
     if (sample(static_cast<pid_t>(pid), s, false)) {

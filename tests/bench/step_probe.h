@@ -1,49 +1,58 @@
-// A DDS reader in the benchmark process on a run's satellite state stream: for every step it keeps the latest
-// source timestamp and arrival time over the satellites, from which the per-step wall times are taken.
+// The per-step timing probe: a DDS reader on a run's satellite state stream, in a child process of the
+// benchmark (the benchmark re-executed with --probe), so that a transport failure under load cannot take the
+// benchmark down. For every step it keeps the latest source timestamp and arrival time over the satellites.
 #pragma once
+#include <sys/types.h>
+
 #include <cstdint>
-#include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-
-#include "dds/run_participant.h"
-
 namespace cs::bench {
 
-struct StepTimes {
-  std::vector<double>
-      source_dt_s;  // t(k) - t(k-1), t = latest source timestamp of step k over all satellites
-  std::vector<double> arrival_dt_s;  // the same with the arrival times in this process
-  std::uint64_t complete_steps = 0;  // steps whose state arrived from every satellite
-  std::uint64_t samples = 0;
-  int matched_writers = 0;           // at the end
-  std::uint64_t last_full_step = 0;  // the highest step received from every satellite
+struct StepRecord {
+  std::uint32_t count = 0;             // satellites whose state of this step arrived
+  std::int64_t latest_source_ns = 0;   // latest writer timestamp (system clock) over those satellites
+  std::int64_t latest_arrival_ns = 0;  // latest arrival in the probe (system clock)
 };
 
-class StepProbe : public eprosima::fastdds::dds::DataReaderListener {
- public:
-  // partition: e.g. "cs.<hex launcher pid>-*", which matches the run's partition "cs.<run id>".
-  StepProbe(int domain_id, const std::string& partition, int satellites, std::uint64_t steps);
-  ~StepProbe() override;
+struct StepTimes {
+  bool ok = false;  // the probe process ran and reported
+  std::string error;
+  std::vector<double>
+      source_dt_s;  // t(k) - t(k-1), t = latest source timestamp of step k over all satellites
+  std::vector<double> arrival_dt_s;  // the same with the arrival times in the probe
+  std::uint64_t complete_steps = 0;  // steps whose state arrived from every satellite
+  std::uint64_t samples = 0;
+  int matched_writers = 0;  // writers matched over the run (total count)
+};
 
-  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
-  StepTimes result() const;
+struct ProbeOptions {
+  int domain_id = 0;
+  std::string partition;  // e.g. "cs.<hex launcher pid>-*", which matches the run's partition "cs.<run id>"
+  int satellites = 1;
+  std::uint64_t steps = 0;
+  std::string out_path;  // where the child writes its records
+};
+
+// The child's main: reads until its stdin closes, then writes the records to out_path.
+int run_probe_child(const ProbeOptions& o);
+
+// The parent's side.
+class ProbeProcess {
+ public:
+  ProbeProcess(const std::string& self_exe, const ProbeOptions& o);  // returns when the reader exists
+  ~ProbeProcess();
+  ProbeProcess(const ProbeProcess&) = delete;
+  ProbeProcess& operator=(const ProbeProcess&) = delete;
+  StepTimes finish();  // tells the child to stop, waits for it and reads its records
 
  private:
-  struct Step {
-    int count = 0;
-    std::int64_t latest_source_ns = 0;
-    std::int64_t latest_arrival_ns = 0;
-  };
-  int satellites_;
-  std::unique_ptr<dds::RunParticipant> dds_;
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-  mutable std::mutex m_;
-  std::vector<Step> steps_;
-  std::uint64_t samples_ = 0;
+  ProbeOptions o_;
+  pid_t pid_ = -1;
+  int ctl_fd_ = -1;  // the child's stdin; closing it ends the child
+  bool reaped_ = false;
+  int wait_child(double seconds);
 };
 
 }  // namespace cs::bench
