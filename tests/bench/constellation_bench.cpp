@@ -1,6 +1,6 @@
-// constellation_bench: measures the distributed simulator (speed, startup, per-step times, memory, CPU)
-// against a single-process propagation of the same models and a Fast DDS round trip, and checks the targets
-// (docs/benchmark.md).
+// constellation_bench: speed, start-up, step times, memory and CPU of `constellation run`, against targets.
+// It compares each run with a single-process propagation of the same models and with a Fast DDS round trip
+// measured in the same invocation (docs/benchmark.md).
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -274,14 +274,15 @@ struct Target {
   std::string measured;
   std::string limit;
   std::optional<bool> pass;  // empty: not measured
+  bool info = false;         // a comparison shown for information, not a target
 };
 
 void print_targets(const std::vector<Target>& targets) {
   std::cout << "\nTargets\n";
   for (const auto& t : targets) {
-    const std::string verdict = !t.pass ? "n/a " : (*t.pass ? "PASS" : "MISS");
+    const std::string verdict = t.info ? "info" : !t.pass ? "n/a " : (*t.pass ? "PASS" : "MISS");
     std::cout << "  " << verdict << "  " << std::left << std::setw(52) << t.what << std::right << " measured "
-              << std::setw(12) << t.measured << "  target " << t.limit << "\n";
+              << std::setw(12) << t.measured << (t.info ? "  " : "  target ") << t.limit << "\n";
   }
 }
 
@@ -301,10 +302,10 @@ int bench_main(const Options& o) {
   const unsigned cores = std::thread::hardware_concurrency();
   std::cout << "constellation_bench: " << cores << " cores, load average " << load_average()
             << "; work folder " << work << "\n";
-  std::cout << "scenarios: Walker-like planes at 500 km, i = 53 deg, J2, exponential corotating atmosphere, "
-               "one plate"
-               " + body drag, step 1 s, "
-            << fmt(o.duration_s, 0) << " s simulated, transport shm\n";
+  std::cout
+      << "scenarios: Walker-like planes at 500 km, i = 53 deg, J2, exponential corotating atmosphere, one "
+         "plate + body drag, step 1 s, "
+      << fmt(o.duration_s, 0) << " s simulated, transport shm\n";
 
   // 1. Round trip first, on an otherwise idle machine.
   const int rtt_domain = o.domain_base + static_cast<int>(sizes.size());
@@ -404,8 +405,10 @@ int bench_main(const Options& o) {
   if (n2_extra) std::cout << "(*) N = 2 is run for the round-trip comparison even when not asked for.\n";
   std::cout
       << "Step p50/p99/max: differences between consecutive steps of the latest source timestamp of the "
-         "satellites'\nstates, read by an extra DDS reader in this process (one more subscriber per state "
-         "writer: a small extra cost).\nStep mean: wall_seconds / steps of summary.json. CPU s total: the "
+         "satellites'\nstates, read by a best-effort DDS reader in a probe process (one more reader per "
+         "state "
+         "writer: it costs\nthe run some CPU, see docs/benchmark.md; --no-step-probe runs without it).\nStep "
+         "mean: wall_seconds / steps of summary.json. CPU s total: the "
          "launcher and every process it reaped (wait4),\nstart-up and shutdown included; the per-role CPU is "
          "sampled (up to 1/"
       << fmt(o.sample_hz, 0) << " s short per process).\n";
@@ -495,9 +498,9 @@ int bench_main(const Options& o) {
                        r ? fmt(r->step_mean_us, 1) + " us" : "-", "<= " + fmt(limit, 1) + " us",
                        r ? std::optional<bool>(r->step_mean_us <= limit) : std::nullopt});
     if (r != nullptr && !r->probe.source_dt_s.empty()) {
-      targets.push_back({"  (p99 step at N = 2 vs 3 x round-trip p99, info)", fmt(r->step_p99_us, 1) + " us",
-                         "<= " + fmt(3 * rtt.p99_us, 1) + " us",
-                         std::optional<bool>(r->step_p99_us <= 3 * rtt.p99_us)});
+      targets.push_back({"p99 step at N = 2 vs 3 x round-trip p99", fmt(r->step_p99_us, 1) + " us",
+                         "(3 x p99 = " + fmt(3 * rtt.p99_us, 1) + " us)",
+                         std::optional<bool>(r->step_p99_us <= 3 * rtt.p99_us), true});
     }
   }
   print_targets(targets);
@@ -584,7 +587,9 @@ int bench_main(const Options& o) {
       tj.push_back({{"target", t.what},
                     {"measured", t.measured},
                     {"limit", t.limit},
-                    {"result", !t.pass ? "n/a" : (*t.pass ? "PASS" : "MISS")}});
+                    {"result", t.info    ? "info"
+                               : !t.pass ? "n/a"
+                                         : (*t.pass ? "PASS" : "MISS")}});
     }
     j["targets"] = tj;
     j["nasa42_baseline"] = {{"1", 7100}, {"2", 5300}, {"10", 1460}, {"50", 306}};

@@ -1,6 +1,6 @@
-// Samples the processes started by a launcher (found in /proc by parent pid) at a fixed rate: the peak
-// resident memory (max of VmHWM) and the CPU time of each, grouped by process name (satellite, environment,
-// supervisor).
+// Peak resident memory and CPU time of the processes a launcher started, sampled from /proc.
+// The children are found by parent pid; VmHWM (the kernel's peak) is kept as a maximum over the samples,
+// and the results are grouped by process name (satellite, environment, supervisor, launcher).
 #pragma once
 #include <sys/types.h>
 

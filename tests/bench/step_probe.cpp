@@ -1,5 +1,5 @@
-// Satellite-state reader of the benchmark (see the header): the run's stream reader QoS made best-effort, so
-// that the probe costs the writers one more push per sample and no acknowledgements or repairs.
+// Best-effort reader of a run's satellite states (the probe child) and its parent-side control.
+// Best effort: the probe costs each writer one more push per sample, and no acknowledgements or repairs.
 #include "step_probe.h"
 
 #include <fcntl.h>

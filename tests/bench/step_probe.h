@@ -1,5 +1,5 @@
-// The per-step timing probe: a DDS reader on a run's satellite state stream, in a child process of the
-// benchmark (the benchmark re-executed with --probe), so that a transport failure under load cannot take the
+// The per-step timing probe: a DDS reader of a run's satellite states, in a child process of the benchmark.
+// It is the benchmark re-executed with --probe, so that a transport failure under load cannot take the
 // benchmark down. For every step it keeps the latest source timestamp and arrival time over the satellites.
 #pragma once
 #include <sys/types.h>
