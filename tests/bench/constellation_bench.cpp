@@ -69,7 +69,8 @@ struct SizeResult {
   int domain = 0;
   bool extra = false;  // run only for the round-trip comparison (N = 2 not asked for)
   bool ok = false;
-  std::string error;
+  std::string error;           // the run failed (no figures)
+  std::string shutdown_error;  // every step completed, but the launcher reported a failure afterwards
   std::string run_dir;
   // From summary.json.
   std::uint64_t steps = 0;
@@ -129,6 +130,20 @@ std::string make_work_dir(const Options& o) {
   return tmpl;
 }
 
+// Warns when the domain's shared-memory discovery port already exists: another run uses the domain, or a run
+// that crashed left it behind. A stale one can stop all discovery on the domain (docs/benchmark.md).
+void warn_stale_discovery_port(int domain) {
+  const std::string port = std::to_string(7400 + 250 * domain);  // Fast DDS's PB + DG * domain
+  const std::string path = "/dev/shm/fastrtps_port" + port;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return;
+  std::cout
+      << "\n  warning: " << path << " exists before the run on domain " << domain
+      << ": another run uses this domain, or a crashed run left it. If the start-up hangs, remove it and "
+         "/dev/shm/sem.fastrtps_port"
+      << port << "_mutex while nothing runs on the domain, or choose another --domain-base.\n ";
+}
+
 // Starts `constellation run` held at a pipe until the probe and the monitor are in place, measures it, and
 // reads its summary. The launcher's run id begins with its pid in hex, hence the probe's partition "cs.<hex
 // pid>-*".
@@ -170,18 +185,17 @@ void run_distributed(const Options& o, const std::string& yaml_path, const Scena
 
   std::optional<ProbeProcess> probe;
   if (!o.no_step_probe) {
+    ProbeOptions po;
+    po.domain_id = r.domain;
+    po.partition = "cs." + hex(pid) + "-*";
+    po.satellites = static_cast<int>(sc.satellites.size());
+    po.steps = sc.steps();
+    po.out_path = r.run_dir + ".probe.txt";
     try {
-      ProbeOptions po;
-      po.domain_id = r.domain;
-      po.partition = "cs." + hex(pid) + "-*";
-      po.satellites = static_cast<int>(sc.satellites.size());
-      po.steps = sc.steps();
-      po.out_path = r.run_dir + ".probe.txt";
       probe.emplace(self_exe(), po);
-    } catch (...) {
-      ::close(go[1]);
-      ::waitpid(pid, nullptr, 0);
-      throw;
+    } catch (const std::exception& e) {
+      // The run is measured without step percentiles.
+      r.probe.error = e.what();
     }
   }
   ProcessMonitor monitor(pid, o.sample_hz);
@@ -212,25 +226,34 @@ void run_distributed(const Options& o, const std::string& yaml_path, const Scena
   if (probe) {
     r.probe = probe->finish();
     probe.reset();
-  } else {
+  } else if (r.probe.error.empty()) {
     r.probe.error = "--no-step-probe";
   }
 
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::string failure;
   if (timed_out || code != 0) {
     std::ostringstream e;
     e << "constellation run " << (timed_out ? "timed out and was stopped" : "failed") << " (exit code "
       << code << "); launcher output " << log << ":\n"
       << tail_lines(log, 12) << "    logs of the processes: " << r.run_dir << "/logs";
-    r.error = e.str();
-    return;
+    failure = e.str();
   }
   std::ifstream in(r.run_dir + "/summary.json");
   if (!in) {
-    r.error = "no summary.json in " + r.run_dir;
+    r.error = failure.empty() ? "no summary.json in " + r.run_dir : failure;
     return;
   }
   const json j = json::parse(in);
+  if (!failure.empty()) {
+    // A run whose steps all completed (the supervisor wrote a complete summary) and that failed only when the
+    // processes left: its figures are kept, and the failure is reported as an error.
+    if (j.value("status", "") != "completed" || j.value("state_digest", "").empty()) {
+      r.error = failure;
+      return;
+    }
+    r.shutdown_error = failure;
+  }
   r.steps = j.at("steps").get<std::uint64_t>();
   r.wall_s = j.at("wall_seconds").get<double>();
   r.startup_s = j.at("startup_wall_seconds").get<double>();
@@ -309,6 +332,7 @@ int bench_main(const Options& o) {
 
   // 1. Round trip first, on an otherwise idle machine.
   const int rtt_domain = o.domain_base + static_cast<int>(sizes.size());
+  warn_stale_discovery_port(rtt_domain);
   std::cout << "\nround trip: " << o.rtt_warmup << " warm-up + " << o.rtt_count << " measured, domain "
             << rtt_domain << " ..." << std::flush;
   const RoundTripResult rtt = measure_round_trip(self_exe(), rtt_domain, o.rtt_warmup, o.rtt_count);
@@ -338,6 +362,7 @@ int bench_main(const Options& o) {
     std::cout << "N = " << std::setw(2) << r.n << ": " << r.n + 2 << " processes, " << plane_count(r.n)
               << (plane_count(r.n) == 1 ? " plane" : " planes") << ", domain " << r.domain << " ..."
               << std::flush;
+    warn_stale_discovery_port(r.domain);
     run_distributed(o, yaml_path, sc, r);
     if (!r.ok) {
       std::cout << " FAILED\n" << r.error << "\n";
@@ -347,6 +372,11 @@ int bench_main(const Options& o) {
     }
     std::cout << " distributed " << fmt(r.wall_s, 2) << " s (+" << fmt(r.startup_s, 2) << " s start-up)"
               << std::flush;
+    if (!r.shutdown_error.empty()) {
+      std::cout << "\n  ERROR: every step completed (summary.json complete), but the run failed at its end:\n"
+                << r.shutdown_error << "\n ";
+      failed = true;
+    }
     run_single(sc, r);
     r.digest_match = !r.digest.empty() && r.digest == r.single_digest;
     r.overhead = r.wall_s / r.single_wall_s;
@@ -376,7 +406,8 @@ int bench_main(const Options& o) {
               << fmt(r.step_mean_us, 1) << std::setw(13) << (has_steps ? fmt(r.step_p50_us, 1) : "-")
               << std::setw(13) << (has_steps ? fmt(r.step_p99_us, 1) : "-") << std::setw(13)
               << (has_steps ? fmt(r.step_max_us, 0) : "-") << std::setw(16) << fmt(r.single_step_us, 1)
-              << "  " << (r.digest_match ? "MATCH" : "MISMATCH") << (r.extra ? "  (*)" : "") << "\n";
+              << "  " << (r.digest_match ? "MATCH" : "MISMATCH") << (r.extra ? "  (*)" : "")
+              << (r.shutdown_error.empty() ? "" : "  (!)") << "\n";
   }
   std::cout << "\nMemory and CPU (peak resident = max VmHWM sampled at " << fmt(o.sample_hz, 0)
             << " Hz; MB = 1e6 bytes)\n";
@@ -403,6 +434,12 @@ int bench_main(const Options& o) {
               << std::setw(14) << fmt(r.launcher_wall_s, 2) << "\n";
   }
   if (n2_extra) std::cout << "(*) N = 2 is run for the round-trip comparison even when not asked for.\n";
+  for (const auto& r : results) {
+    if (!r.shutdown_error.empty()) {
+      std::cout << "(!) N = " << r.n << ": all steps completed, but the run failed when its processes left "
+                << "(an error; see above).\n";
+    }
+  }
   std::cout
       << "Step p50/p99/max: differences between consecutive steps of the latest source timestamp of the "
          "satellites'\nstates, read by a best-effort DDS reader in a probe process (one more reader per "
@@ -499,7 +536,8 @@ int bench_main(const Options& o) {
                        r ? std::optional<bool>(r->step_mean_us <= limit) : std::nullopt});
     if (r != nullptr && !r->probe.source_dt_s.empty()) {
       targets.push_back({"p99 step at N = 2 vs 3 x round-trip p99", fmt(r->step_p99_us, 1) + " us",
-                         "(3 x p99 = " + fmt(3 * rtt.p99_us, 1) + " us)",
+                         std::string(r->step_p99_us <= 3 * rtt.p99_us ? "within" : "above") +
+                             " 3 x p99 = " + fmt(3 * rtt.p99_us, 1) + " us",
                          std::optional<bool>(r->step_p99_us <= 3 * rtt.p99_us), true});
     }
   }
@@ -542,6 +580,7 @@ int bench_main(const Options& o) {
         runs.push_back(x);
         continue;
       }
+      if (!r.shutdown_error.empty()) x["error_after_completion"] = r.shutdown_error;
       x["steps"] = r.steps;
       x["distributed"] = {{"wall_s", r.wall_s},
                           {"startup_s", r.startup_s},
