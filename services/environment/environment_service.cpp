@@ -45,7 +45,7 @@ class EnvironmentService : public fdds::DataReaderListener {
                              dds::stream_reader_qos(n), "", this);
     waitset_.attach_condition(node_.wake());
     rc_cond_ = &node_.run_control_reader()->get_statuscondition();
-    rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
+    rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
     waitset_.attach_condition(*rc_cond_);
     match_cond_ = &state_reader_->get_statuscondition();
     match_cond_->set_enabled_statuses(fdds::StatusMask::subscription_matched());
@@ -59,6 +59,11 @@ class EnvironmentService : public fdds::DataReaderListener {
   }
 
   void wake() { node_.trigger_wake(); }
+
+  // The state reader's listener consumes its matching status: wake the start-up wait from here.
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus&) override {
+    node_.trigger_wake();
+  }
 
   // Reader listener: one sample per satellite state received, written at once.
   void on_data_available(fdds::DataReader* reader) override {
@@ -92,6 +97,7 @@ class EnvironmentService : public fdds::DataReaderListener {
         ready = true;
         for (auto* c : writer_conds_) waitset_.detach_condition(*c);
         waitset_.detach_condition(*match_cond_);
+        rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
         node_.publish_status(constellation::PROC_READY, 0, 0, "");
       }
       if (!ready && Clock::now() > deadline) return fail("satellites not matched within 120 s", 1);

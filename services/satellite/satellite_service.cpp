@@ -68,7 +68,8 @@ class SatelliteService : public fdds::DataReaderListener {
                              dds::latched_reader_qos(false, 1));
     waitset_.attach_condition(node_.wake());
     rc_cond_ = &node_.run_control_reader()->get_statuscondition();
-    rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
+    // Matching wakes the start-up wait too (reset to data only once ready, see wait_until_ready).
+    rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
     waitset_.attach_condition(*rc_cond_);
     model_cond_ = &model_reader_->get_statuscondition();
     model_cond_->set_enabled_statuses(fdds::StatusMask::data_available()
@@ -83,6 +84,11 @@ class SatelliteService : public fdds::DataReaderListener {
 
   // Samples are consumed in the reader's listener, and the step they complete is integrated right there: no
   // hand-off to another thread on the hot path. The main thread only handles grants, peers and signals.
+  // The sample reader's listener consumes its matching status: wake the start-up wait from here.
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus&) override {
+    node_.trigger_wake();
+  }
+
   void on_data_available(fdds::DataReader*) override {
     std::lock_guard<std::mutex> lock(step_mutex_);
     drain_samples();
@@ -120,7 +126,9 @@ class SatelliteService : public fdds::DataReaderListener {
     }
     if (node_.grants().finished()) return true;  // peers may leave now
     for (const auto& p : node_.lost_peers()) {
-      if (p == "supervisor" || p == "environment") {
+      // Once every step is integrated the environment may leave (it does on the end of the run, which this
+      // process may not have read yet); only the supervisor still matters then.
+      if (p == "supervisor" || (p == "environment" && !finished_)) {
         stop_ = p + " lost (its participant disappeared)";
         exit_code_ = 3;
         return false;
@@ -171,6 +179,7 @@ class SatelliteService : public fdds::DataReaderListener {
         // Matching is done: from now on only data and grants wake the loop.
         waitset_.detach_condition(*writer_cond_);
         waitset_.detach_condition(*model_cond_);
+        rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
         return 0;
       }
       if (Clock::now() > deadline) {

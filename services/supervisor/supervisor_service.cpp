@@ -169,6 +169,16 @@ class SupervisorService {
   }
 
   bool wait_ready() {
+    // Matching of the grant writer wakes this wait; detached once every process is ready.
+    auto& match = grant_writer_->get_statuscondition();
+    match.set_enabled_statuses(fdds::StatusMask::publication_matched());
+    waitset_.attach_condition(match);
+    const bool ok = wait_ready_matched();
+    waitset_.detach_condition(match);
+    return ok;
+  }
+
+  bool wait_ready_matched() {
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(opts_.start_timeout_s));
     for (;;) {
