@@ -1,5 +1,5 @@
 // Atmosphere density models of MODELS.md §11: constant (the controller's assumption) and the exponential
-// model of Vallado Table 8-4 (data/atmosphere_exponential.md). GOST R 25645.166-2004 arrives in a later
+// model of Vallado Table 8-4 (common/models/data/atmosphere_exponential.md, copied with its sources from the shared data). GOST R 25645.166-2004 arrives in a later
 // issue.
 #pragma once
 #include <string>

@@ -3,6 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
 #include <cmath>
 #include <string>
 
@@ -12,15 +17,29 @@ namespace {
 struct Row {
   double h0_km, rho0, h_km;
 };
-// Independent copy of the CSV in data/atmosphere_exponential.md.
-const Row kTable[] = {
-    {0, 1.225, 7.249},        {25, 3.899e-2, 6.349},    {30, 1.774e-2, 6.682},    {40, 3.972e-3, 7.554},
-    {50, 1.057e-3, 8.382},    {60, 3.206e-4, 7.714},    {70, 8.770e-5, 6.549},    {80, 1.905e-5, 5.799},
-    {90, 3.396e-6, 5.382},    {100, 5.297e-7, 5.877},   {110, 9.661e-8, 7.263},   {120, 2.438e-8, 9.473},
-    {130, 8.484e-9, 12.636},  {140, 3.845e-9, 16.149},  {150, 2.070e-9, 22.523},  {180, 5.464e-10, 29.740},
-    {200, 2.789e-10, 37.105}, {250, 7.248e-11, 45.546}, {300, 2.418e-11, 53.628}, {350, 9.518e-12, 53.298},
-    {400, 3.725e-12, 58.515}, {450, 1.585e-12, 60.828}, {500, 6.967e-13, 63.822}, {600, 1.454e-13, 71.835},
-    {700, 3.614e-14, 88.667}, {800, 1.170e-14, 124.64}, {900, 5.245e-15, 181.05}, {1000, 3.019e-15, 268.00}};
+
+// The independent reference: the CSV block of the data file shipped with the sources (Vallado Table 8-4, as
+// transcribed in common/models/data/atmosphere_exponential.md), not the table compiled into the model.
+std::vector<Row> load_table() {
+  std::ifstream in(std::string(CS_SOURCE_DIR) + "/common/models/data/atmosphere_exponential.md");
+  std::vector<Row> rows;
+  std::string line;
+  bool in_csv = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("```", 0) == 0) {
+      if (in_csv) break;
+      in_csv = true;
+      continue;
+    }
+    Row r{};
+    if (in_csv && std::sscanf(line.c_str(), "%lf,%lf,%lf", &r.h0_km, &r.rho0, &r.h_km) == 3)
+      rows.push_back(r);
+  }
+  return rows;
+}
+const std::vector<Row> kTable = load_table();
+
+TEST(ExponentialAtmosphere, DataFileHasTheWholeTable) { EXPECT_EQ(kTable.size(), 28u); }
 
 TEST(ExponentialAtmosphere, BandBasesEqualTable) {
   for (const Row& r : kTable) {
