@@ -30,3 +30,9 @@ target_link_libraries(cs_process PUBLIC Threads::Threads cs_scenario cs_digest C
 file(GLOB CS_DDS_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds/*.cpp)
 add_library(cs_dds STATIC ${CS_DDS_SRC})
 target_link_libraries(cs_dds PUBLIC cs_topics cs_scenario cs_process fastrtps fastcdr)
+
+# Recording: MCAP writer/reader, IDL schema parsing, generic CDR decoding, recording digest. No DDS in it.
+file(GLOB CS_RECORDING_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/recording/*.cpp)
+add_library(cs_recording STATIC ${CS_RECORDING_SRC})
+target_include_directories(cs_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cs_recording PUBLIC cs_digest PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB)

@@ -12,6 +12,7 @@ PACKAGES=(
   libcli11-dev                               # command-line parsing of every executable
   nlohmann-json3-dev                         # summary.json and other machine-readable outputs
   libssl-dev                                 # SHA-256 for the state digest
+  libzstd-dev liblz4-dev zlib1g-dev          # MCAP recording: chunk compression (zstd, lz4) and CRC-32 (zlib)
   libgtest-dev googletest                    # unit and integration tests
   python3 python3-matplotlib python3-numpy   # plots of run results (Debian's /usr/bin/python3)
   procps                                     # pgrep/ps used by tests to check that no process is left
@@ -20,6 +21,10 @@ missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# Tests only: Node.js and npm read our recordings with the reference MCAP library @mcap/core. A machine may
+# have them from elsewhere (e.g. a vendor build of Node that ships npm); Debian's are taken only if absent.
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 if ((${#missing[@]} == 0)); then
   echo "install-deps: all ${#PACKAGES[@]} packages present"
   exit 0

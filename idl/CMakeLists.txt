@@ -1,7 +1,12 @@
 # Generates the C++ types of the topics with fastddsgen at build time (nothing generated is committed).
 find_program(FASTDDSGEN fastddsgen REQUIRED)
-set(IDL_FILES RunControl SatelliteState EnvironmentModel EnvironmentSample ProcessStatus Event RelativeState
-    AttitudeCommand FailureRequest AdcsTelemetry)
+# Every idl/*.idl is a topic type: a new file is generated, embedded and recorded with no other change.
+file(GLOB IDL_PATHS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.idl)
+set(IDL_FILES)
+foreach(p ${IDL_PATHS})
+  get_filename_component(n ${p} NAME_WE)
+  list(APPEND IDL_FILES ${n})
+endforeach()
 set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(GEN_SRCS)
 foreach(name ${IDL_FILES})
@@ -16,5 +21,21 @@ endforeach()
 add_library(cs_topics STATIC ${GEN_SRCS})
 target_include_directories(cs_topics SYSTEM PUBLIC ${GEN_DIR})
 target_link_libraries(cs_topics PUBLIC fastrtps fastcdr)
-# The IDL text is also embedded as the schema of each recording channel (later: recording issue).
+# The IDL text is also embedded as the schema of each recording channel (MCAP "omgidl"): generated at
+# configure time; an edit of an IDL file re-runs the configuration.
 set(CS_IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "")
+set(EMBED_CPP ${GEN_DIR}/embedded_idl.cpp)
+set(embed "// Generated from idl/*.idl by idl/CMakeLists.txt: do not edit.\n#include \"embedded_idl.h\"\n")
+string(APPEND embed "namespace cs {\nconst std::vector<EmbeddedIdl>& embedded_idl_files() {\n")
+string(APPEND embed "  static const std::vector<EmbeddedIdl> files = {\n")
+foreach(name ${IDL_FILES})
+  set(idl ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${idl})
+  file(READ ${idl} text)
+  string(APPEND embed "      {\"${name}.idl\", R\"cs_idl(${text})cs_idl\"},\n")
+endforeach()
+string(APPEND embed "  };\n  return files;\n}\n}  // namespace cs\n")
+file(WRITE ${EMBED_CPP}.tmp "${embed}")
+configure_file(${EMBED_CPP}.tmp ${EMBED_CPP} COPYONLY)
+add_library(cs_idl_text STATIC ${EMBED_CPP} ${CMAKE_CURRENT_SOURCE_DIR}/embedded_idl_lookup.cpp)
+target_include_directories(cs_idl_text PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

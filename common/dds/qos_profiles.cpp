@@ -21,7 +21,9 @@ fdds::DataWriterQos stream_writer_qos() {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(30, 0);
-  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  // Transient-local: a reader matched a little late (the recorder, whose match the writer may learn of after
+  // its first samples) still receives the history from step 0.
+  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   // Keep-last with a deep history, not keep-all: a keep-all writer blocks once its history is full until
   // acknowledgements arrive, and the environment writes from its reader's listener — the very thread that
   // would process them. Every sample is pushed to the readers when written; the history only serves

@@ -1,6 +1,7 @@
 // DDS participant of a run: loopback-only transports by default (TOOLCHAIN.md §2, §9), partitions, topics.
 #include "dds/run_participant.h"
 
+#include <chrono>
 #include <stdexcept>
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -121,7 +122,33 @@ fdds::DataWriter* RunParticipant::writer(fdds::Topic* t, const fdds::DataWriterQ
                                          const std::string& partition, fdds::DataWriterListener* l) {
   fdds::DataWriter* w = publisher(partition)->create_datawriter(t, q, l);
   if (w == nullptr) throw std::runtime_error("cannot create a writer on " + t->get_name());
+  writers_.push_back(w);
   return w;
+}
+
+fdds::Subscriber* RunParticipant::subscriber_in(const std::vector<std::string>& partitions) {
+  std::string key;
+  for (const auto& p : partitions) key += p + "|";
+  auto it = subscribers_.find(key);
+  if (it != subscribers_.end()) return it->second;
+  fdds::SubscriberQos q = fdds::SUBSCRIBER_QOS_DEFAULT;
+  for (const auto& p : partitions) q.partition().push_back(p.c_str());
+  fdds::Subscriber* sub = participant_->create_subscriber(q);
+  if (sub == nullptr) throw std::runtime_error("cannot create a subscriber in partitions " + key);
+  subscribers_[key] = sub;
+  return sub;
+}
+
+void RunParticipant::wait_for_acknowledgments(double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(timeout_s));
+  for (auto* w : writers_) {
+    const double left =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) return;
+    w->wait_for_acknowledgments(seconds(left));
+  }
 }
 
 fdds::DataReader* RunParticipant::reader(fdds::Topic* t, const fdds::DataReaderQos& q,

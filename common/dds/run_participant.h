@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -61,6 +62,14 @@ class RunParticipant {
                            fdds::DataWriterListener* l = nullptr);
   fdds::DataReader* reader(fdds::Topic* t, const fdds::DataReaderQos& q, const std::string& partition = "",
                            fdds::DataReaderListener* l = nullptr);
+  // A subscriber that reads several partitions at once (patterns such as "cs.<run>.sat.*" allowed).
+  fdds::Subscriber* subscriber_in(const std::vector<std::string>& partitions);
+
+  // User-data writers created so far: a process reports it so that a recorder knows when it matched them all.
+  std::uint32_t writer_count() const { return static_cast<std::uint32_t>(writers_.size()); }
+  // Waits (bounded) until every reliable reader acknowledged every sample written: called before leaving so
+  // that the last samples reach the recorder.
+  void wait_for_acknowledgments(double timeout_s);
 
  private:
   fdds::Topic* create_topic(const std::string& topic_name, fdds::TypeSupport& ts);
@@ -71,6 +80,7 @@ class RunParticipant {
   std::map<std::string, fdds::Topic*> topics_;
   std::map<std::string, fdds::Publisher*> publishers_;
   std::map<std::string, fdds::Subscriber*> subscribers_;
+  std::vector<fdds::DataWriter*> writers_;
 };
 
 // Participant QoS for a transport choice (exposed for tools and tests).

@@ -54,6 +54,8 @@ ServiceNode::ServiceNode(const Scenario& sc, std::string process_name, constella
 }
 
 ServiceNode::~ServiceNode() {
+  // The last samples (final state, status, end of run) must reach the recorder before the writers go.
+  dds_->wait_for_acknowledgments(2.0);
   dds_.reset();  // entities first, while the listener (this) is alive
 }
 
@@ -86,6 +88,7 @@ void ServiceNode::publish_status(constellation::ProcessStatus& s) {
   s.role(role_);
   s.run_id(run_id_);
   s.scenario_digest(scenario_digest_);
+  s.writer_count(dds_->writer_count());
   status_writer_->write(&s);
 }
 

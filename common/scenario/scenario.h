@@ -46,6 +46,14 @@ struct RunOptions {
   std::uint64_t seed = 1;
 };
 
+// The recorder (MCAP file of every DDS sample of the run, ARCHITECTURE.md "Recording").
+struct RecordingOptions {
+  bool enabled = true;
+  std::string compression = "zstd";  // zstd | lz4 | none
+  int chunk_size_kib = 1024;         // a chunk is written (and survives a crash) once this much is collected
+  double chunk_max_wall_s = 1.0;     // ... or once it is this old in wall time
+};
+
 struct Scenario {
   std::string source_path;  // file it was loaded from
   std::string name;
@@ -58,6 +66,7 @@ struct Scenario {
   EnvironmentConfig environment;  // gravity constants, atmosphere, field, space weather (epoch filled in)
   IntegratorSettings integrator;
   RunOptions run;
+  RecordingOptions recording;
   std::vector<SatelliteSpec> satellites;
 
   const SatelliteSpec* find(const std::string& id) const;

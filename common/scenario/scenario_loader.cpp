@@ -110,7 +110,7 @@ class Loader {
  private:
   void read_root(const Value& root) {
     const Map m = root.map({"name", "epoch", "step_s", "duration_s", "constants", "environment", "integrator",
-                            "run", "satellites"});
+                            "run", "recording", "satellites"});
     sc_.source_path = file_;
     sc_.name = m.require("name").string();
 
@@ -129,6 +129,7 @@ class Loader {
     if (const auto v = m.get("environment")) read_environment(*v);
     if (const auto v = m.get("integrator")) read_integrator(*v);
     if (const auto v = m.get("run")) read_run(*v);
+    if (const auto v = m.get("recording")) read_recording(*v);
 
     sc_.environment.epoch_jd_utc = sc_.epoch_jd_utc;
     sc_.environment.earth.angle_at_epoch_rad = gmst_rad(sc_.epoch_jd_utc);
@@ -225,6 +226,18 @@ class Loader {
     if (const auto x = m.get("debug_publish_jitter_us")) {
       r.debug_publish_jitter_us = static_cast<int>(x->integer(0, 100000));
     }
+  }
+
+  void read_recording(const Value& v) {
+    const Map m = v.map({"enabled", "compression", "chunk_size_kib", "chunk_max_wall_s"});
+    RecordingOptions& r = sc_.recording;
+    if (const auto x = m.get("enabled")) r.enabled = x->boolean();
+    if (const auto x = m.get("compression")) {
+      static const std::vector<std::string> kinds{"zstd", "lz4", "none"};
+      r.compression = kinds[x->choice(kinds)];
+    }
+    if (const auto x = m.get("chunk_size_kib")) r.chunk_size_kib = static_cast<int>(x->integer(1, 1 << 20));
+    if (const auto x = m.get("chunk_max_wall_s")) r.chunk_max_wall_s = x->number(Range::closed(0.01, 3600));
   }
 
   void read_satellites(const Value& v) {

@@ -1,8 +1,10 @@
-// constellation: the user's command line — run a scenario as a set of processes, validate a scenario.
+// constellation: the user's command line — run a scenario as a set of processes, validate a scenario, read
+// recordings (info, export, digest, replay, plot).
 #include <iostream>
 
 #include "commands.h"
 #include "process/shutdown_signal.h"
+#include "recording_commands.h"
 
 int main(int argc, char** argv) {
   cs::block_shutdown_signals();
@@ -13,7 +15,10 @@ int main(int argc, char** argv) {
   std::string validate_scenario;
   cs::add_run_command(app, run);
   cs::add_validate_command(app, validate_scenario);
+  cs::RecordingCommandOptions rec;
+  cs::add_recording_commands(app, rec);
   CLI11_PARSE(app, argc, argv);
+  if (int rc = cs::run_recording_command(app, rec); rc >= 0) return rc;
   if (app.got_subcommand("run")) return cs::run_command(run);
   if (app.got_subcommand("validate")) return cs::validate_command(validate_scenario);
   return 2;

@@ -165,6 +165,11 @@ class Launcher {
         spawn(dds::satellite_process_name(s.id), a);
       }
     };
+    if (sc_.recording.enabled) {
+      auto rec = common_args(bin + "/recorder");
+      rec.insert(rec.end(), {"--file", recording_path()});
+      spawn("recorder", rec);
+    }
     if (o_.start_order == "satellites-first") {
       std::vector<SatelliteSpec> rev(sc_.satellites.rbegin(), sc_.satellites.rend());
       for (const auto& s : rev) {
@@ -185,6 +190,8 @@ class Launcher {
                 << "), results in " << out_dir_ << std::endl;
     }
   }
+
+  std::string recording_path() const { return out_dir_ + "/recording.mcap"; }
 
   void open_progress_reader() {
     dds::ParticipantOptions po;

@@ -40,6 +40,7 @@ class SupervisorService {
                              dds::latched_writer_qos(true));
     for (const auto& s : sc.satellites) expected_.insert(dds::satellite_process_name(s.id));
     expected_.insert("environment");
+    if (sc.recording.enabled) expected_.insert("recorder");
     waitset_.attach_condition(node_.wake());
     auto& c = status_reader_->get_statuscondition();
     c.set_enabled_statuses(fdds::StatusMask::data_available());
@@ -50,7 +51,8 @@ class SupervisorService {
 
   int run() {
     launched_ = Clock::now();
-    node_.publish_status(constellation::PROC_STARTING, 0, 0, "");
+    // READY at once: this process's writers exist (a recorder waits for that), it has nothing to match.
+    node_.publish_status(constellation::PROC_READY, 0, 0, "");
     if (!wait_ready()) return abort_run(stop_);
     started_ = Clock::now();
     outcome_.startup_wall_s = std::chrono::duration<double>(started_ - launched_).count();
@@ -58,8 +60,16 @@ class SupervisorService {
               << outcome_.startup_wall_s << " s; running " << sc_.steps() << " steps" << std::endl;
     const std::uint64_t K = sc_.steps();
     const bool paced = sc_.run.realtime_factor > 0;
-    const std::uint64_t window =
-        paced ? static_cast<std::uint64_t>(std::max(1, sc_.run.grant_window_steps)) : K;
+    const bool recording = expected_.count("recorder") > 0;
+    std::uint64_t window = paced ? static_cast<std::uint64_t>(std::max(1, sc_.run.grant_window_steps)) : K;
+    if (recording) window = std::min<std::uint64_t>(window, dds::kRecorderLeadSteps);
+    // Back-pressure from the recorder: the next window opens only while the recorder keeps up.
+    auto recorder_keeps_up = [&](std::uint64_t first) {
+      if (!recording) return true;
+      auto it = status_.find("recorder");
+      const std::uint64_t held = it == status_.end() ? 0 : it->second.step();
+      return first <= held + dds::kRecorderLeadSteps;
+    };
     std::uint64_t next_first = 0;
     auto release_time = [&](std::uint64_t first) {
       return started_ +
@@ -68,7 +78,8 @@ class SupervisorService {
     };
     auto last_report = Clock::now();
     for (;;) {
-      while (next_first < K && (!paced || Clock::now() >= release_time(next_first))) {
+      while (next_first < K && (!paced || Clock::now() >= release_time(next_first)) &&
+             recorder_keeps_up(next_first)) {
         const std::uint64_t last = std::min(K - 1, next_first + window - 1);
         publish_grant(constellation::PHASE_RUNNING, next_first, last, "");
         next_first = last + 1;
@@ -87,6 +98,8 @@ class SupervisorService {
       }
     }
     outcome_.wall_s = seconds_since(started_);
+    // The run ends only once the recorder holds the last step of every satellite.
+    if (expected_.count("recorder") && !wait_for_recorder(K)) return abort_run(stop_);
     outcome_.status = "completed";
     outcome_.steps_done = K;
     outcome_.run_id = node_.run_id();
@@ -96,6 +109,7 @@ class SupervisorService {
     std::cout << "supervisor: finished " << K << " steps in " << outcome_.wall_s << " s wall (" << speed
               << "x real time); state_digest " << digest << std::endl;
     node_.publish_status(constellation::PROC_FINISHED, K, sc_.duration_s, digest);
+    if (expected_.count("recorder")) wait_for_recorder_to_close();
     wait_for_peers_to_leave();
     return 0;
   }
@@ -202,6 +216,33 @@ class SupervisorService {
       }
       if (!wait_once(std::chrono::milliseconds(200))) return false;
     }
+  }
+
+  bool wait_for_recorder(std::uint64_t last_step) {
+    const auto deadline = Clock::now() + std::chrono::seconds(60);
+    for (;;) {
+      auto it = status_.find("recorder");
+      if (it != status_.end() && it->second.step() >= last_step) return true;
+      if (Clock::now() > deadline) {
+        stop_ = "the recorder did not confirm step " + std::to_string(last_step) + " within 60 s (it holds " +
+                (it == status_.end() ? std::string("nothing") : std::to_string(it->second.step())) + ")";
+        return false;
+      }
+      if (!wait_once(std::chrono::milliseconds(200))) return false;
+    }
+  }
+
+  // The recorder closes its file once the others have left; the supervisor stays until then (bounded).
+  void wait_for_recorder_to_close() {
+    const auto deadline = Clock::now() + std::chrono::seconds(30);
+    while (Clock::now() < deadline && !shutdown_requested()) {
+      drain_status();
+      auto it = status_.find("recorder");
+      if (it != status_.end() && it->second.phase() >= constellation::PROC_FINISHED) return;
+      dds::wait_on(waitset_, std::chrono::milliseconds(200));
+      node_.clear_wake();
+    }
+    std::cerr << "supervisor: the recorder did not report its file closed within 30 s" << std::endl;
   }
 
   void report_progress() {

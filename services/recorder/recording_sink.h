@@ -1,0 +1,84 @@
+// Where the recorder's samples go: one MCAP file (ARCHITECTURE.md "Recording"). One schema per type (the
+// type's IDL text, "omgidl"), one channel per topic ("cdr", the writer's QoS as metadata), log and publish time
+// = simulated time from the scenario epoch (read from the sample's own t_s or step field through its IDL),
+// chunks closed by size or age so that a crash loses at most the open chunk. It also tracks, per satellite,
+// the last state step it holds, which is what the recorder confirms to the supervisor.
+#pragma once
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "recording/cdr_decoder.h"
+#include "recording/idl_schema.h"
+#include "recording/mcap_writer.h"
+#include "run_tap.h"
+
+namespace cs {
+
+struct RecordingSinkOptions {
+  std::string path;
+  recording::McapWriterOptions mcap;
+  double step_s = 1;
+  double chunk_max_wall_s = 1.0;
+  std::vector<std::string> satellites;  // whose state steps are tracked
+  std::string state_topic;              // the topic of satellite states
+  std::uint64_t notify_every_steps = 50;  // add_sample says so each time the held step advanced this much
+};
+
+class RecordingSink {
+ public:
+  explicit RecordingSink(RecordingSinkOptions o);
+
+  int add_topic(const TappedTopic& t);                              // returns the channel id
+  // Any thread. True when the held state step advanced by notify_every_steps (or reached the end) with it.
+  bool add_sample(int channel, const std::vector<std::uint8_t>& bytes);
+  // Samples the middleware says are gone: an error on reproducible topics (a hole in the recording); on
+  // keep-last state topics marked not reproducible (process status) only counted.
+  void add_loss(int channel, int count);
+  std::map<std::string, std::uint64_t> tolerated_losses() const;
+  void add_metadata(const std::string& name, const std::map<std::string, std::string>& entries);
+  void flush_if_older_than_limit();                                  // closes a chunk older than the limit
+  void close();
+
+  // Lowest state step held over every satellite (0 before all have one); a gap is an error.
+  std::uint64_t held_state_step() const;
+  std::string error() const;
+  std::uint64_t message_count() const;
+  std::map<std::string, std::uint64_t> counts_by_topic() const;
+  const std::string& path() const { return o_.path; }
+
+ private:
+  struct Channel {
+    std::uint16_t id = 0;
+    std::string topic;
+    const recording::IdlStruct* type = nullptr;  // null when the type's IDL is unknown: no decoding
+    std::uint32_t sequence = 0;
+    std::uint64_t count = 0;
+    bool is_state = false;
+    bool must_be_complete = true;
+    std::uint64_t lost = 0;
+  };
+  std::int64_t held_locked() const;
+  std::uint64_t log_time_ns(Channel& c, const std::vector<std::uint8_t>& bytes, std::string* sat,
+                            std::uint64_t* step);
+
+  RecordingSinkOptions o_;
+  mutable std::mutex mutex_;
+  std::unique_ptr<recording::McapWriter> writer_;
+  std::map<std::string, std::uint16_t> schema_of_type_;
+  std::vector<std::unique_ptr<recording::IdlSchema>> schemas_;
+  std::vector<Channel> channels_;
+  std::map<std::string, std::int64_t> last_state_step_;  // satellite -> last step (-1 none)
+  std::uint64_t latest_time_ns_ = 0;
+  std::int64_t notified_step_ = -1;
+  std::chrono::steady_clock::time_point chunk_started_;
+  bool chunk_open_ = false;
+  std::string error_;
+  bool closed_ = false;
+};
+
+}  // namespace cs

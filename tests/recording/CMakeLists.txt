@@ -1,0 +1,1 @@
+cs_unit_test(recording_tests cs_recording cs_topics)
