@@ -39,6 +39,7 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts) {
       q.transport().use_builtin_transports = false;
       auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
       shm->segment_size(2 * 1024 * 1024);
+      if (opts.shm_port_queue_capacity > 0) shm->port_queue_capacity(opts.shm_port_queue_capacity);
       q.transport().user_transports.push_back(shm);
       break;
     }

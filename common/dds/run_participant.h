@@ -30,6 +30,9 @@ struct ParticipantOptions {
   // 50-satellite run on 2 cores, announcements were seen to arrive more than 3 s apart (false "lost" peers).
   // On one host the launcher notices a dead child at once anyway (waitpid).
   double lease_duration_s = 10.0;
+  // SHM: messages this participant's port queues before a sender must drop and repair (0 = Fast DDS's 512).
+  // The recorder, which hears every writer, takes a deep one.
+  std::uint32_t shm_port_queue_capacity = 0;
 };
 
 class RunParticipant {

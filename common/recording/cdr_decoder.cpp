@@ -1,5 +1,6 @@
-// Generic XCDR1 (OMG DDS-XTypes 1.3 §7.4) decoder: the IDL struct is compiled into a flat op list once (fixed
-// arrays and nested structs unrolled, paths precomputed); a sequence op is followed by its element's ops.
+// Generic XCDR1 (OMG DDS-XTypes 1.3 §7.4) decoder: the IDL struct is compiled once into a flat op list
+// (fixed arrays and nested structs unrolled, paths precomputed); a sequence op is followed by its element's
+// ops.
 #include "recording/cdr_decoder.h"
 
 #include <charconv>
@@ -22,7 +23,8 @@ constexpr bool kHostLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
 std::uint64_t min_size(const IdlType& t) {
   switch (t.kind) {
     case IdlKind::kString:
-    case IdlKind::kSequence: return 4;
+    case IdlKind::kSequence:
+      return 4;
     case IdlKind::kStruct: {
       std::uint64_t sum = 0;
       for (const auto& f : t.struct_type->fields) {
@@ -32,7 +34,8 @@ std::uint64_t min_size(const IdlType& t) {
       }
       return sum;
     }
-    default: return idl_primitive_size(t.kind);
+    default:
+      return idl_primitive_size(t.kind);
   }
 }
 
@@ -51,8 +54,8 @@ class Compiler {
 
   // path: relative to the enclosing sequence element (or the message); pattern: the same from the message
   // with "[]" for enclosing sequence indices; relative: inside a sequence element (members need a ".").
-  void type(const IdlType& t, const std::vector<std::uint32_t>& dims, std::size_t dim, const std::string& path,
-            const std::string& pattern, bool relative, bool key) {
+  void type(const IdlType& t, const std::vector<std::uint32_t>& dims, std::size_t dim,
+            const std::string& path, const std::string& pattern, bool relative, bool key) {
     if (dim < dims.size()) {
       for (std::uint32_t k = 0; k < dims[dim]; ++k) {
         std::string p = path, q = pattern;
@@ -93,7 +96,8 @@ class Compiler {
         op.code = CdrOp::Code::kSequence;
         op.bound = t.bound;
         op.sequence_id = static_cast<std::uint32_t>(sequence_paths_.size());
-        op.element_min_size = static_cast<std::uint32_t>(std::min<std::uint64_t>(min_size(*t.element), 1U << 30));
+        op.element_min_size =
+            static_cast<std::uint32_t>(std::min<std::uint64_t>(min_size(*t.element), 1U << 30));
         sequence_paths_.push_back(pattern + "[]");
         const std::size_t at = ops_.size();
         ops_.push_back(std::move(op));
@@ -180,7 +184,8 @@ DecodedMessage CdrDecoder::decode(const std::uint8_t* data, std::size_t size) co
 }
 
 void CdrDecoder::decode(const std::uint8_t* data, std::size_t size, DecodedMessage& out) const {
-  if (size < 4) throw CdrDecodeError(type_name_ + ": payload of " + std::to_string(size) + " byte(s) has no header");
+  if (size < 4)
+    throw CdrDecodeError(type_name_ + ": payload of " + std::to_string(size) + " byte(s) has no header");
   if (data[0] != 0 || data[1] > 1) {
     char buf[96];
     std::snprintf(buf, sizeof buf, ": unsupported encapsulation 0x%02x%02x (CDR_BE 0x0000 or CDR_LE 0x0001)",
@@ -218,17 +223,38 @@ void CdrDecoder::run(std::size_t begin, std::size_t end, const std::string& pref
             break;
           case IdlKind::kOctet:
           case IdlKind::kChar:
-          case IdlKind::kUInt8: f.u = *p; break;
-          case IdlKind::kInt8: f.i = static_cast<std::int8_t>(*p); break;
-          case IdlKind::kInt16: f.i = load<std::int16_t>(p, r.swap); break;
-          case IdlKind::kUInt16: f.u = load<std::uint16_t>(p, r.swap); break;
-          case IdlKind::kInt32: f.i = load<std::int32_t>(p, r.swap); break;
-          case IdlKind::kUInt32: f.u = load<std::uint32_t>(p, r.swap); break;
-          case IdlKind::kInt64: f.i = load<std::int64_t>(p, r.swap); break;
-          case IdlKind::kUInt64: f.u = load<std::uint64_t>(p, r.swap); break;
-          case IdlKind::kFloat: f.d = load_float<float, std::uint32_t>(p, r.swap); break;
-          case IdlKind::kDouble: f.d = load_float<double, std::uint64_t>(p, r.swap); break;
-          default: break;
+          case IdlKind::kUInt8:
+            f.u = *p;
+            break;
+          case IdlKind::kInt8:
+            f.i = static_cast<std::int8_t>(*p);
+            break;
+          case IdlKind::kInt16:
+            f.i = load<std::int16_t>(p, r.swap);
+            break;
+          case IdlKind::kUInt16:
+            f.u = load<std::uint16_t>(p, r.swap);
+            break;
+          case IdlKind::kInt32:
+            f.i = load<std::int32_t>(p, r.swap);
+            break;
+          case IdlKind::kUInt32:
+            f.u = load<std::uint32_t>(p, r.swap);
+            break;
+          case IdlKind::kInt64:
+            f.i = load<std::int64_t>(p, r.swap);
+            break;
+          case IdlKind::kUInt64:
+            f.u = load<std::uint64_t>(p, r.swap);
+            break;
+          case IdlKind::kFloat:
+            f.d = load_float<float, std::uint32_t>(p, r.swap);
+            break;
+          case IdlKind::kDouble:
+            f.d = load_float<double, std::uint64_t>(p, r.swap);
+            break;
+          default:
+            break;
         }
         break;
       }
@@ -255,8 +281,9 @@ void CdrDecoder::run(std::size_t begin, std::size_t end, const std::string& pref
           throw CdrDecodeError(type_name_ + ": string '" + prefix + op.path + "' is not NUL-terminated");
         const std::uint32_t chars = len > 0 ? len - 1 : 0;
         if (op.bound != 0 && chars > op.bound)
-          throw CdrDecodeError(type_name_ + ": string '" + prefix + op.path + "' of " + std::to_string(chars) +
-                               " characters exceeds its bound " + std::to_string(op.bound));
+          throw CdrDecodeError(type_name_ + ": string '" + prefix + op.path + "' of " +
+                               std::to_string(chars) + " characters exceeds its bound " +
+                               std::to_string(op.bound));
         FieldValue& f = slot(out, n);
         if (prefix.empty())
           f.path.assign(op.path);
@@ -270,8 +297,9 @@ void CdrDecoder::run(std::size_t begin, std::size_t end, const std::string& pref
       case CdrOp::Code::kSequence: {
         const std::uint32_t count = load<std::uint32_t>(r.take(4, 4, prefix, op), r.swap);
         if (op.bound != 0 && count > op.bound)
-          throw CdrDecodeError(type_name_ + ": sequence '" + prefix + op.path + "' of " + std::to_string(count) +
-                               " elements exceeds its bound " + std::to_string(op.bound));
+          throw CdrDecodeError(type_name_ + ": sequence '" + prefix + op.path + "' of " +
+                               std::to_string(count) + " elements exceeds its bound " +
+                               std::to_string(op.bound));
         if (op.element_min_size > 0 && count > (r.size - r.pos) / op.element_min_size)
           r.short_buffer(static_cast<std::size_t>(count) * op.element_min_size, prefix, op);
         out.sequences.push_back({op.sequence_id, count});
@@ -296,7 +324,8 @@ std::vector<std::string> CdrDecoder::paths(const std::vector<std::uint32_t>& max
 }
 
 void CdrDecoder::list_paths(std::size_t begin, std::size_t end, const std::string& prefix,
-                            const std::vector<std::uint32_t>& max_lengths, std::vector<std::string>& out) const {
+                            const std::vector<std::uint32_t>& max_lengths,
+                            std::vector<std::string>& out) const {
   for (std::size_t k = begin; k < end; ++k) {
     const CdrOp& op = ops_[k];
     if (op.code != CdrOp::Code::kSequence) {
@@ -325,7 +354,8 @@ DecodedMessage decode_cdr(const IdlStruct& type, const std::uint8_t* data, std::
   if (it == cache.end() || it->second.owner.owner_before(owner) || owner.owner_before(it->second.owner) ||
       it->second.owner.expired()) {
     if (cache.size() >= 256) {
-      for (auto c = cache.begin(); c != cache.end();) c = c->second.owner.expired() ? cache.erase(c) : std::next(c);
+      for (auto c = cache.begin(); c != cache.end();)
+        c = c->second.owner.expired() ? cache.erase(c) : std::next(c);
       if (cache.size() >= 256) cache.clear();
     }
     it = cache.insert_or_assign(&type, Cached{owner, std::make_unique<CdrDecoder>(type)}).first;
@@ -336,7 +366,8 @@ DecodedMessage decode_cdr(const IdlStruct& type, const std::uint8_t* data, std::
 std::string FieldValue::to_text() const {
   char buf[32];
   switch (kind) {
-    case IdlKind::kBool: return u ? "true" : "false";
+    case IdlKind::kBool:
+      return u ? "true" : "false";
     case IdlKind::kChar:
       if (u >= 0x20 && u < 0x7f) return std::string(1, static_cast<char>(u));
       std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(u));
@@ -345,16 +376,24 @@ std::string FieldValue::to_text() const {
     case IdlKind::kUInt8:
     case IdlKind::kUInt16:
     case IdlKind::kUInt32:
-    case IdlKind::kUInt64: return std::to_string(u);
+    case IdlKind::kUInt64:
+      return std::to_string(u);
     case IdlKind::kInt8:
     case IdlKind::kInt16:
     case IdlKind::kInt32:
-    case IdlKind::kInt64: return std::to_string(i);
-    case IdlKind::kFloat: std::snprintf(buf, sizeof buf, "%.9g", d); return buf;
-    case IdlKind::kDouble: std::snprintf(buf, sizeof buf, "%.17g", d); return buf;
+    case IdlKind::kInt64:
+      return std::to_string(i);
+    case IdlKind::kFloat:
+      std::snprintf(buf, sizeof buf, "%.9g", d);
+      return buf;
+    case IdlKind::kDouble:
+      std::snprintf(buf, sizeof buf, "%.17g", d);
+      return buf;
     case IdlKind::kString:
-    case IdlKind::kEnum: return s;
-    default: return {};
+    case IdlKind::kEnum:
+      return s;
+    default:
+      return {};
   }
 }
 
@@ -366,15 +405,20 @@ double FieldValue::as_number() const {
     case IdlKind::kUInt8:
     case IdlKind::kUInt16:
     case IdlKind::kUInt32:
-    case IdlKind::kUInt64: return static_cast<double>(u);
+    case IdlKind::kUInt64:
+      return static_cast<double>(u);
     case IdlKind::kInt8:
     case IdlKind::kInt16:
     case IdlKind::kInt32:
-    case IdlKind::kInt64: return static_cast<double>(i);
+    case IdlKind::kInt64:
+      return static_cast<double>(i);
     case IdlKind::kFloat:
-    case IdlKind::kDouble: return d;
-    case IdlKind::kEnum: return enum_value;
-    default: return std::numeric_limits<double>::quiet_NaN();
+    case IdlKind::kDouble:
+      return d;
+    case IdlKind::kEnum:
+      return enum_value;
+    default:
+      return std::numeric_limits<double>::quiet_NaN();
   }
 }
 

@@ -22,7 +22,7 @@
 namespace cs::recording {
 
 struct FieldValue {
-  std::string path;  // "r_eci_m[0]", "failures[1].sat_id", "state_digest[31]"
+  std::string path;                // "r_eci_m[0]", "failures[1].sat_id", "state_digest[31]"
   IdlKind kind = IdlKind::kUInt8;  // primitive kind, kString or kEnum
   std::uint64_t u = 0;             // unsigned ints, bool, octet, char
   std::int64_t i = 0;              // signed ints
@@ -44,8 +44,8 @@ struct SequenceLength {
 };
 
 struct DecodedMessage {
-  std::vector<FieldValue> fields;           // every leaf value in declaration order
-  std::vector<SequenceLength> sequences;    // the length of every sequence met, in order
+  std::vector<FieldValue> fields;                         // every leaf value in declaration order
+  std::vector<SequenceLength> sequences;                  // the length of every sequence met, in order
   const FieldValue* find(const std::string& path) const;  // nullptr when absent
 };
 
@@ -62,11 +62,11 @@ struct CdrOp {
   IdlKind kind = IdlKind::kUInt8;
   std::uint8_t size = 0;  // kPrimitive/kEnum: bytes (also the alignment)
   bool key = false;
-  std::uint32_t bound = 0;             // kString/kSequence: 0 = unbounded
-  std::uint32_t body_end = 0;          // kSequence: index past the element's ops
-  std::uint32_t sequence_id = 0;       // kSequence
-  std::uint32_t element_min_size = 0;  // kSequence: fewest bytes one element can take
-  std::string path;                    // relative to the enclosing sequence element ("" / ".x" / "[2]")
+  std::uint32_t bound = 0;                   // kString/kSequence: 0 = unbounded
+  std::uint32_t body_end = 0;                // kSequence: index past the element's ops
+  std::uint32_t sequence_id = 0;             // kSequence
+  std::uint32_t element_min_size = 0;        // kSequence: fewest bytes one element can take
+  std::string path;                          // relative to the enclosing sequence element ("" / ".x" / "[2]")
   std::shared_ptr<const IdlType> enum_type;  // kEnum
 };
 }  // namespace detail
@@ -81,7 +81,8 @@ class CdrDecoder {
   void decode(const std::uint8_t* data, std::size_t size, DecodedMessage& out) const;
 
   const std::string& type_name() const { return type_name_; }
-  // One pattern per sequence member, SequenceLength::sequence_id indexes it: "failures[]", "a[1][]", "s[].x[]"
+  // One pattern per sequence member, SequenceLength::sequence_id indexes it: "failures[]", "a[1][]",
+  // "s[].x[]"
   // ("[]" stands for the index of an enclosing sequence).
   const std::vector<std::string>& sequence_paths() const { return sequence_paths_; }
   // Flattened leaf paths in declaration order when sequence k holds max_lengths[k] elements (missing = 0).

@@ -1,5 +1,5 @@
-// Unit suffixes of our IDL field names (see field_units.h). The table is the naming convention: a new suffix is
-// added here and to the table of every IDL field in tests/recording/cdr_decoder_test.cpp.
+// Unit suffixes of our IDL field names (see field_units.h). The table is the naming convention: a new suffix
+// is added here and to the table of every IDL field in tests/recording/cdr_decoder_test.cpp.
 #include "recording/field_units.h"
 
 #include <cstddef>

@@ -12,23 +12,40 @@ namespace cs::recording {
 
 const char* idl_kind_name(IdlKind kind) {
   switch (kind) {
-    case IdlKind::kBool: return "boolean";
-    case IdlKind::kOctet: return "octet";
-    case IdlKind::kChar: return "char";
-    case IdlKind::kInt8: return "int8";
-    case IdlKind::kUInt8: return "uint8";
-    case IdlKind::kInt16: return "int16";
-    case IdlKind::kUInt16: return "uint16";
-    case IdlKind::kInt32: return "int32";
-    case IdlKind::kUInt32: return "uint32";
-    case IdlKind::kInt64: return "int64";
-    case IdlKind::kUInt64: return "uint64";
-    case IdlKind::kFloat: return "float";
-    case IdlKind::kDouble: return "double";
-    case IdlKind::kString: return "string";
-    case IdlKind::kEnum: return "enum";
-    case IdlKind::kStruct: return "struct";
-    case IdlKind::kSequence: return "sequence";
+    case IdlKind::kBool:
+      return "boolean";
+    case IdlKind::kOctet:
+      return "octet";
+    case IdlKind::kChar:
+      return "char";
+    case IdlKind::kInt8:
+      return "int8";
+    case IdlKind::kUInt8:
+      return "uint8";
+    case IdlKind::kInt16:
+      return "int16";
+    case IdlKind::kUInt16:
+      return "uint16";
+    case IdlKind::kInt32:
+      return "int32";
+    case IdlKind::kUInt32:
+      return "uint32";
+    case IdlKind::kInt64:
+      return "int64";
+    case IdlKind::kUInt64:
+      return "uint64";
+    case IdlKind::kFloat:
+      return "float";
+    case IdlKind::kDouble:
+      return "double";
+    case IdlKind::kString:
+      return "string";
+    case IdlKind::kEnum:
+      return "enum";
+    case IdlKind::kStruct:
+      return "struct";
+    case IdlKind::kSequence:
+      return "sequence";
   }
   return "?";
 }
@@ -39,17 +56,22 @@ std::size_t idl_primitive_size(IdlKind kind) {
     case IdlKind::kOctet:
     case IdlKind::kChar:
     case IdlKind::kInt8:
-    case IdlKind::kUInt8: return 1;
+    case IdlKind::kUInt8:
+      return 1;
     case IdlKind::kInt16:
-    case IdlKind::kUInt16: return 2;
+    case IdlKind::kUInt16:
+      return 2;
     case IdlKind::kInt32:
     case IdlKind::kUInt32:
     case IdlKind::kFloat:
-    case IdlKind::kEnum: return 4;
+    case IdlKind::kEnum:
+      return 4;
     case IdlKind::kInt64:
     case IdlKind::kUInt64:
-    case IdlKind::kDouble: return 8;
-    default: return 0;
+    case IdlKind::kDouble:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -144,7 +166,8 @@ class Lexer {
       t.col = col;
       if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
         const std::size_t b = p_;
-        while (p_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[p_])) || s_[p_] == '_')) advance();
+        while (p_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[p_])) || s_[p_] == '_'))
+          advance();
         t.kind = Tok::kIdent;
         t.text = s_.substr(b, p_ - b);
         if (t.text[0] == '_' && t.text.size() > 1) t.text.erase(0, 1);  // escaped identifier
@@ -152,8 +175,9 @@ class Lexer {
         const std::size_t b = p_;
         while (p_ < s_.size()) {
           const char d = s_[p_];
-          const bool exp_sign = (d == '+' || d == '-') && (s_[p_ - 1] == 'e' || s_[p_ - 1] == 'E') &&
-                                !(s_[b] == '0' && b + 1 < s_.size() && (s_[b + 1] == 'x' || s_[b + 1] == 'X'));
+          const bool exp_sign =
+              (d == '+' || d == '-') && (s_[p_ - 1] == 'e' || s_[p_ - 1] == 'E') &&
+              !(s_[b] == '0' && b + 1 < s_.size() && (s_[b + 1] == 'x' || s_[b + 1] == 'X'));
           if (!(std::isalnum(static_cast<unsigned char>(d)) || d == '.' || exp_sign)) break;
           advance();
         }
@@ -181,8 +205,8 @@ class Lexer {
         t.kind = Tok::kPunct;
         t.text = std::string(1, c);
       } else {
-        throw IdlParseError(line, col, "unexpected character (byte " +
-                                           std::to_string(static_cast<unsigned char>(c)) + ")");
+        throw IdlParseError(
+            line, col, "unexpected character (byte " + std::to_string(static_cast<unsigned char>(c)) + ")");
       }
       tokens.push_back(std::move(t));
     }
@@ -269,12 +293,14 @@ class IdlParser {
     if (!accept(text)) fail(cur(), std::string("expected '") + text + "', found " + describe(cur()));
   }
   Token identifier(const char* what) {
-    if (cur().kind != Tok::kIdent) fail(cur(), std::string("expected ") + what + ", found " + describe(cur()));
+    if (cur().kind != Tok::kIdent)
+      fail(cur(), std::string("expected ") + what + ", found " + describe(cur()));
     return t_[i_++];
   }
   std::uint32_t positive_integer(const char* what) {
     const Token& t = cur();
-    if (t.kind != Tok::kNumber) fail(t, std::string("expected ") + what + " (an integer literal), found " + describe(t));
+    if (t.kind != Tok::kNumber)
+      fail(t, std::string("expected ") + what + " (an integer literal), found " + describe(t));
     char* end = nullptr;
     errno = 0;
     const unsigned long long v = std::strtoull(t.text.c_str(), &end, 0);
@@ -354,7 +380,8 @@ class IdlParser {
     const auto anns = annotations();
     const Token& t = cur();
     if (accept(";")) return;
-    if (t.kind != Tok::kIdent) fail(t, "expected a definition (module, struct, enum, typedef), found " + describe(t));
+    if (t.kind != Tok::kIdent)
+      fail(t, "expected a definition (module, struct, enum, typedef), found " + describe(t));
     if (t.text == "module") {
       check_annotations(anns);
       module();
@@ -406,7 +433,8 @@ class IdlParser {
       check_annotations(anns, &value);
       const Token e = identifier("enumerator");
       if (!names.insert(e.text).second) fail(e, "enumerator '" + e.text + "' appears twice");
-      if (!values.insert(value).second) fail(e, "enumerator '" + e.text + "' repeats value " + std::to_string(value));
+      if (!values.insert(value).second)
+        fail(e, "enumerator '" + e.text + "' repeats value " + std::to_string(value));
       type->enumerators.push_back({e.text, value});
       next = value + 1;
     } while (accept(","));
@@ -441,7 +469,8 @@ class IdlParser {
     if (accept(":")) {
       const Token at = cur();
       const TypeRef base = type_spec();
-      if (base.type->kind != IdlKind::kStruct || !base.dims.empty()) fail(at, "a struct can only inherit a struct");
+      if (base.type->kind != IdlKind::kStruct || !base.dims.empty())
+        fail(at, "a struct can only inherit a struct");
       st->fields = base.type->struct_type->fields;
     }
     expect("{");
@@ -471,7 +500,8 @@ class IdlParser {
     const std::string comment = trailing_comment(semi);
     for (auto& d : decls) {
       for (const auto& f : st.fields)
-        if (f.name == d.name) fail(d.at, "member '" + d.name + "' appears twice in '" + st.qualified_name + "'");
+        if (f.name == d.name)
+          fail(d.at, "member '" + d.name + "' appears twice in '" + st.qualified_name + "'");
       IdlField f;
       f.name = d.name;
       f.type = type.type;
@@ -488,9 +518,11 @@ class IdlParser {
            (comments_[next_comment_].line < semi.line ||
             (comments_[next_comment_].line == semi.line && comments_[next_comment_].col < semi.col)))
       ++next_comment_;
-    if (next_comment_ < comments_.size() && comments_[next_comment_].line == semi.line)
-      return comments_[next_comment_].text;
-    return {};
+    if (next_comment_ >= comments_.size()) return {};
+    const Comment& c = comments_[next_comment_];
+    // Same line, and no other declaration between the ';' and the comment.
+    const bool token_between = cur().line == c.line && cur().col < c.col;
+    return c.line == semi.line && !token_between ? c.text : std::string();
   }
 
   Declarator declarator() {
@@ -515,11 +547,11 @@ class IdlParser {
     const Token t = cur();
     if (t.kind != Tok::kIdent && !is("::")) fail(t, "expected a type, found " + describe(t));
     static const std::map<std::string, IdlKind> kSimple = {
-        {"boolean", IdlKind::kBool},   {"octet", IdlKind::kOctet},   {"char", IdlKind::kChar},
-        {"int8", IdlKind::kInt8},      {"uint8", IdlKind::kUInt8},   {"int16", IdlKind::kInt16},
-        {"uint16", IdlKind::kUInt16},  {"int32", IdlKind::kInt32},   {"uint32", IdlKind::kUInt32},
-        {"int64", IdlKind::kInt64},    {"uint64", IdlKind::kUInt64}, {"float", IdlKind::kFloat},
-        {"double", IdlKind::kDouble},  {"short", IdlKind::kInt16}};
+        {"boolean", IdlKind::kBool},  {"octet", IdlKind::kOctet},   {"char", IdlKind::kChar},
+        {"int8", IdlKind::kInt8},     {"uint8", IdlKind::kUInt8},   {"int16", IdlKind::kInt16},
+        {"uint16", IdlKind::kUInt16}, {"int32", IdlKind::kInt32},   {"uint32", IdlKind::kUInt32},
+        {"int64", IdlKind::kInt64},   {"uint64", IdlKind::kUInt64}, {"float", IdlKind::kFloat},
+        {"double", IdlKind::kDouble}, {"short", IdlKind::kInt16}};
     if (t.kind == Tok::kIdent) {
       auto it = kSimple.find(t.text);
       if (it != kSimple.end()) {
@@ -571,8 +603,8 @@ class IdlParser {
         s->name += ">";
         return {s, {}};
       }
-      if (t.text == "wchar" || t.text == "wstring" || t.text == "any" || t.text == "fixed" || t.text == "map" ||
-          t.text == "Object" || t.text == "ValueBase")
+      if (t.text == "wchar" || t.text == "wstring" || t.text == "any" || t.text == "fixed" ||
+          t.text == "map" || t.text == "Object" || t.text == "ValueBase")
         fail(t, "type '" + t.text + "' is not supported by this IDL parser");
     }
     return named_type();
@@ -595,7 +627,8 @@ class IdlParser {
       if (it != aliases_.end()) return it->second;
     }
     for (const auto& c : candidates)
-      if (forward_.count(c)) fail(at, "struct '" + c + "' is used before it is defined (recursive types are not supported)");
+      if (forward_.count(c))
+        fail(at, "struct '" + c + "' is used before it is defined (recursive types are not supported)");
     fail(at, "unknown type '" + written + "'");
   }
 
@@ -630,7 +663,8 @@ const IdlStruct* IdlSchema::find_struct(const std::string& qualified_name) const
 }
 
 std::shared_ptr<const IdlType> IdlSchema::find_type(const std::string& qualified_name) const {
-  const std::string name = qualified_name.compare(0, 2, "::") == 0 ? qualified_name.substr(2) : qualified_name;
+  const std::string name =
+      qualified_name.compare(0, 2, "::") == 0 ? qualified_name.substr(2) : qualified_name;
   auto it = types_.find(name);
   return it == types_.end() ? nullptr : it->second;
 }

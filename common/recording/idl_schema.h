@@ -49,11 +49,11 @@ struct IdlEnumerator {
 
 struct IdlType {
   IdlKind kind = IdlKind::kInt32;
-  std::string name;                          // "double", "string<32>", "constellation::Severity", ...
-  std::uint32_t bound = 0;                   // kString, kSequence: maximum length; 0 = unbounded
-  std::vector<IdlEnumerator> enumerators;    // kEnum, in declaration order
+  std::string name;                              // "double", "string<32>", "constellation::Severity", ...
+  std::uint32_t bound = 0;                       // kString, kSequence: maximum length; 0 = unbounded
+  std::vector<IdlEnumerator> enumerators;        // kEnum, in declaration order
   std::shared_ptr<const IdlStruct> struct_type;  // kStruct
-  std::shared_ptr<const IdlType> element;    // kSequence: element type
+  std::shared_ptr<const IdlType> element;        // kSequence: element type
 
   // kEnum: the enumerator with this value, nullptr when there is none.
   const IdlEnumerator* enumerator(std::uint32_t value) const;
@@ -69,7 +69,7 @@ struct IdlField {
 
 // Held by shared_ptr in the schema (enable_shared_from_this lets decode_cdr cache its compiled form safely).
 struct IdlStruct : std::enable_shared_from_this<IdlStruct> {
-  std::string qualified_name;  // "constellation::SatelliteState"
+  std::string qualified_name;    // "constellation::SatelliteState"
   std::vector<IdlField> fields;  // a base struct's fields come first
   bool has_key() const;
 };

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,12 @@
 #include "recording/idl_schema.h"
 
 namespace cs::recording {
+
+// Top-level fields of a type whose IDL comment holds "@digest exclude" (e.g. a launch's run id): the digest
+// leaves them out, as it leaves out whole types marked so (IdlSchema::digest_excluded()).
+std::set<std::string> digest_excluded_fields(const IdlStruct& type);
+// The message without the fields (and their elements) named at top level.
+DecodedMessage without_fields(const DecodedMessage& m, const std::set<std::string>& top_level_names);
 
 class RecordingDigest {
  public:
@@ -35,19 +42,26 @@ class RecordingDigest {
   static std::string canonical_bytes(const DecodedMessage& m, bool key_only = false);
 
  private:
-  // One message: its key's canonical bytes followed by all its canonical bytes, in a chunk of the arena.
+  // One message: the value bytes of its key fields then of all its fields, in a chunk of its topic's arena;
+  // the paths and kinds (the same for most messages of a topic) are interned as shapes.
   struct Entry {
     std::uint64_t step;
+    std::uint32_t shape;      // heads (path + kind) of all fields
+    std::uint32_t key_shape;  // heads of the key fields
     std::uint32_t chunk;
     std::uint32_t offset;
     std::uint32_t key_size;
-    std::uint32_t size;
+    std::uint32_t size;  // key values + all values
   };
   struct Topic {
     std::vector<std::string> chunks;
     std::vector<Entry> entries;
   };
+  std::uint32_t intern(const std::string& heads);
+
   std::map<std::string, Topic> topics_;
+  std::vector<std::string> shapes_;
+  std::map<std::string, std::uint32_t> shape_ids_;
   std::uint64_t count_ = 0;
 };
 

@@ -16,6 +16,7 @@ struct RunCommandOptions {
   std::string transport;
   std::optional<int> debug_jitter_us;
   bool quiet = false;
+  bool plot = false;  // write the report (PNG + index.html) of the recording into <out>/report
   std::string start_order = "supervisor-first";  // or "satellites-first" (determinism tests)
 };
 

@@ -171,6 +171,7 @@ int digest_command(const RecordingCommandOptions& o) {
   RecordingFile file(o.file);
   RecordingDigest digest;
   std::set<std::string> excluded, undecoded;
+  std::map<const IdlStruct*, std::set<std::string>> excluded_fields;
   const McapReadReport r = file.for_each([&](const ChannelType& t, const McapMessageView&, const DecodedMessage* d) {
     if (t.channel == nullptr) return;
     if (d == nullptr) {
@@ -178,7 +179,9 @@ int digest_command(const RecordingCommandOptions& o) {
     } else if (t.digest_excluded) {
       excluded.insert(t.channel->topic);
     } else {
-      digest.add(t.channel->topic, *d);
+      auto it = excluded_fields.find(t.type);
+      if (it == excluded_fields.end()) it = excluded_fields.emplace(t.type, digest_excluded_fields(*t.type)).first;
+      digest.add(t.channel->topic, without_fields(*d, it->second));
     }
   });
   std::cout << "digest over " << digest.message_count() << " of " << r.messages << " messages";

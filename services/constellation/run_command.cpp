@@ -25,6 +25,8 @@
 #include "dds/qos_profiles.h"
 #include "dds/run_participant.h"
 #include "dds/topic_names.h"
+#include "recording/mcap_reader.h"
+#include "recording_commands.h"
 #include "process/child_process.h"
 #include "process/shutdown_signal.h"
 #include "scenario/scenario_loader.h"
@@ -106,6 +108,24 @@ class Reaper {
   };
   std::shared_ptr<Shared> shared_;
 };
+
+// What summary.json says of the recording: read back from the file itself (so it is what a reader gets).
+nlohmann::json describe_recording(const std::string& path) {
+  recording::McapReader reader(path);
+  std::map<std::string, std::uint64_t> counts;
+  const recording::McapReadReport r = reader.read([&](const recording::McapMessageView& m) {
+    ++counts[reader.channels().at(m.channel_id).topic];
+  });
+  for (const auto& [id, ch] : reader.channels()) counts.emplace(ch.topic, 0);
+  nlohmann::json j;
+  j["file"] = path;
+  j["bytes"] = std::filesystem::file_size(path);
+  j["messages"] = r.messages;
+  j["messages_per_topic"] = counts;
+  j["chunks"] = r.chunks;
+  j["complete"] = r.has_summary && r.has_footer && !r.truncated;
+  return j;
+}
 
 class Launcher {
  public:
@@ -314,6 +334,17 @@ class Launcher {
     }
     std::cerr << "constellation: run failed; all processes stopped; logs in " << out_dir_ << "/logs"
               << std::endl;
+    if (sc_.recording.enabled && fs::exists(recording_path())) {
+      try {
+        const nlohmann::json rec = describe_recording(recording_path());
+        std::cerr << "constellation: the recording holds " << rec["messages"].get<std::uint64_t>()
+                  << " messages up to the failure" << (rec["complete"].get<bool>() ? "" : " (file not closed)")
+                  << ": " << recording_path() << std::endl;
+        add_to_summary("recording", rec);
+      } catch (const std::exception& e) {
+        std::cerr << "constellation: the recording does not read: " << e.what() << std::endl;
+      }
+    }
     return 1;
   }
 
@@ -355,6 +386,16 @@ class Launcher {
     return summarize();
   }
 
+  void add_to_summary(const std::string& key, const nlohmann::json& value) {
+    const std::string path = out_dir_ + "/summary.json";
+    std::ifstream in(path);
+    if (!in) return;
+    nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded()) return;
+    j[key] = value;
+    std::ofstream(path) << j.dump(2) << "\n";
+  }
+
   int summarize() {
     const std::string path = out_dir_ + "/summary.json";
     std::ifstream in(path);
@@ -368,6 +409,22 @@ class Launcher {
                 << std::endl;
       return 1;
     }
+    if (sc_.recording.enabled) {
+      try {
+        j["recording"] = describe_recording(recording_path());
+      } catch (const std::exception& e) {
+        std::cerr << "constellation: the recording " << recording_path() << " does not read: " << e.what()
+                  << std::endl;
+        return 1;
+      }
+      std::ofstream(path) << j.dump(2) << "\n";
+    }
+    if (o_.plot && sc_.recording.enabled) {
+      RecordingCommandOptions p;
+      p.file = recording_path();
+      p.out_dir = out_dir_ + "/report";
+      if (plot_command(p) != 0) return 1;
+    }
     if (!o_.quiet) {
       std::cout << "constellation: completed " << j["steps"] << " steps (" << j["sim_seconds"].get<double>()
                 << " s simulated) in " << j["wall_seconds"].get<double>()
@@ -375,6 +432,13 @@ class Launcher {
                 << "x real time\n"
                 << "constellation: state_digest " << j["state_digest"].get<std::string>() << "\n"
                 << "constellation: results in " << out_dir_ << " (summary.json, logs/)" << std::endl;
+      if (sc_.recording.enabled) {
+        std::cout << "constellation: recording " << recording_path() << " ("
+                  << j["recording"]["messages"].get<std::uint64_t>() << " messages)" << std::endl;
+      }
+      if (o_.plot && sc_.recording.enabled) {
+        std::cout << "constellation: report " << out_dir_ << "/report/index.html" << std::endl;
+      }
     }
     return 0;
   }
@@ -414,6 +478,7 @@ void add_run_command(CLI::App& app, RunCommandOptions& o) {
   cmd->add_option("--start-order", o.start_order, "process start order (determinism tests)")
       ->check(CLI::IsMember({"supervisor-first", "satellites-first"}));
   cmd->add_flag("--quiet", o.quiet, "no progress line");
+  cmd->add_flag("--plot", o.plot, "after the run, write the report of its recording to <out>/report/index.html");
 }
 
 int run_command(const RunCommandOptions& o) {

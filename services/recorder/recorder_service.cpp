@@ -79,6 +79,7 @@ class RecorderService {
     po.transport = sc.run.transport;
     po.name = dds::participant_name("recorder-tap", o.run_id);
     po.expected_participants = static_cast<int>(sc.satellites.size()) + 8;
+    po.shm_port_queue_capacity = 8192;
     tap_ = std::make_unique<RunTap>(
         po, o.run_id, [this](const TappedTopic& t) { return sink_->add_topic(t); },
         [this](int ch, const std::vector<std::uint8_t>& b) {

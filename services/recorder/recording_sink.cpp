@@ -42,33 +42,52 @@ int RecordingSink::add_topic(const TappedTopic& t) {
   return static_cast<int>(channels_.size() - 1);
 }
 
-std::uint64_t RecordingSink::log_time_ns(Channel& c, const std::vector<std::uint8_t>& bytes, std::string* sat,
-                                         std::uint64_t* step) {
+std::uint64_t RecordingSink::inspect(Channel& c, const std::vector<std::uint8_t>& bytes, std::string* instance,
+                                     std::uint64_t* step) {
   if (c.type == nullptr) return latest_time_ns_;
   const recording::DecodedMessage m = recording::decode_cdr(*c.type, bytes.data(), bytes.size());
   std::uint64_t t_ns = latest_time_ns_;
-  if (const auto* st = m.find("step")) {
+  const recording::FieldValue* st = m.find("step");
+  if (st != nullptr) {
     *step = st->u;
     t_ns = static_cast<std::uint64_t>(std::llround(static_cast<double>(st->u) * o_.step_s * 1e9));
   }
   if (const auto* t = m.find("t_s"); t != nullptr && std::isfinite(t->d) && t->d >= 0) {
     t_ns = static_cast<std::uint64_t>(std::llround(t->d * 1e9));
   }
-  if (c.is_state) {
-    if (const auto* id = m.find("sat_id")) *sat = id->s;
+  if (st != nullptr && c.must_be_complete) {
+    for (const auto& f : m.fields) {
+      if (f.key) *instance += (instance->empty() ? "" : "/") + f.to_text();
+    }
   }
   return t_ns;
+}
+
+void RecordingSink::track(const Channel& c, const std::string& instance, std::uint64_t step) {
+  std::int64_t* last = nullptr;
+  if (c.is_state) {
+    auto it = last_state_step_.find(instance);
+    if (it == last_state_step_.end()) return;  // not a satellite of this run
+    last = &it->second;
+  } else {
+    last = &last_stream_step_.emplace(c.topic + " [" + instance + "]", -1).first->second;
+  }
+  if (static_cast<std::int64_t>(step) != *last + 1 && error_.empty()) {
+    error_ = "recording gap: " + c.topic + " [" + instance + "] went from step " + std::to_string(*last) +
+             " to " + std::to_string(step);
+  }
+  *last = static_cast<std::int64_t>(step);
 }
 
 bool RecordingSink::add_sample(int channel, const std::vector<std::uint8_t>& bytes) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (closed_) return false;
   Channel& c = channels_.at(static_cast<std::size_t>(channel));
-  std::string sat;
+  std::string instance;
   std::uint64_t step = 0;
   std::uint64_t t_ns = latest_time_ns_;
   try {
-    t_ns = log_time_ns(c, bytes, &sat, &step);
+    t_ns = inspect(c, bytes, &instance, &step);
   } catch (const std::exception& e) {
     if (error_.empty()) error_ = "undecodable sample on " + c.topic + ": " + e.what();
   }
@@ -79,20 +98,12 @@ bool RecordingSink::add_sample(int channel, const std::vector<std::uint8_t>& byt
   writer_->write_message(c.id, c.sequence++, t_ns, t_ns, bytes.data(), bytes.size());
   ++c.count;
   if (t_ns > latest_time_ns_) latest_time_ns_ = t_ns;
-  if (c.is_state && !sat.empty()) {
-    auto it = last_state_step_.find(sat);
-    if (it != last_state_step_.end()) {
-      if (static_cast<std::int64_t>(step) != it->second + 1 && error_.empty()) {
-        error_ = "recording gap: state of " + sat + " jumped from step " + std::to_string(it->second) +
-                 " to " + std::to_string(step);
-      }
-      it->second = static_cast<std::int64_t>(step);
-      const std::int64_t held = held_locked();
-      if (held >= notified_step_ + static_cast<std::int64_t>(o_.notify_every_steps)) {
-        notified_step_ = held;
-        return true;
-      }
-    }
+  if (instance.empty()) return false;
+  track(c, instance, step);
+  const std::int64_t held = held_locked();
+  if (held >= notified_step_ + static_cast<std::int64_t>(o_.notify_every_steps)) {
+    notified_step_ = held;
+    return true;
   }
   return false;
 }
@@ -100,6 +111,7 @@ bool RecordingSink::add_sample(int channel, const std::vector<std::uint8_t>& byt
 std::int64_t RecordingSink::held_locked() const {
   std::int64_t lo = INT64_MAX;
   for (const auto& [s, k] : last_state_step_) lo = std::min(lo, k);
+  for (const auto& [s, k] : last_stream_step_) lo = std::min(lo, k + 1);
   return lo == INT64_MAX ? -1 : lo;
 }
 

@@ -1,8 +1,9 @@
 // Where the recorder's samples go: one MCAP file (ARCHITECTURE.md "Recording"). One schema per type (the
 // type's IDL text, "omgidl"), one channel per topic ("cdr", the writer's QoS as metadata), log and publish time
 // = simulated time from the scenario epoch (read from the sample's own t_s or step field through its IDL),
-// chunks closed by size or age so that a crash loses at most the open chunk. It also tracks, per satellite,
-// the last state step it holds, which is what the recorder confirms to the supervisor.
+// chunks closed by size or age so that a crash loses at most the open chunk. It also tracks the last step of
+// every instance of every reproducible keyed stream (satellite states, environment samples, later telemetry)
+// and checks that none skips a step; the lowest of them is what the recorder confirms to the supervisor.
 #pragma once
 #include <chrono>
 #include <cstdint>
@@ -44,7 +45,9 @@ class RecordingSink {
   void flush_if_older_than_limit();                                  // closes a chunk older than the limit
   void close();
 
-  // Lowest state step held over every satellite (0 before all have one); a gap is an error.
+  // The step up to which the recording is complete: the lowest last state step over every satellite, and
+  // over every other stream instance (keyed, with a step field) its last step + 1 (sample k leads to state
+  // k + 1). 0 until every satellite has a state. A step skipped by any instance is an error.
   std::uint64_t held_state_step() const;
   std::string error() const;
   std::uint64_t message_count() const;
@@ -63,8 +66,10 @@ class RecordingSink {
     std::uint64_t lost = 0;
   };
   std::int64_t held_locked() const;
-  std::uint64_t log_time_ns(Channel& c, const std::vector<std::uint8_t>& bytes, std::string* sat,
-                            std::uint64_t* step);
+  // Decodes what is needed: log time, and (step, instance key) for keyed streams (instance empty otherwise).
+  std::uint64_t inspect(Channel& c, const std::vector<std::uint8_t>& bytes, std::string* instance,
+                        std::uint64_t* step);
+  void track(const Channel& c, const std::string& instance, std::uint64_t step);
 
   RecordingSinkOptions o_;
   mutable std::mutex mutex_;
@@ -72,7 +77,8 @@ class RecordingSink {
   std::map<std::string, std::uint16_t> schema_of_type_;
   std::vector<std::unique_ptr<recording::IdlSchema>> schemas_;
   std::vector<Channel> channels_;
-  std::map<std::string, std::int64_t> last_state_step_;  // satellite -> last step (-1 none)
+  std::map<std::string, std::int64_t> last_state_step_;  // satellite -> last state step (-1 none)
+  std::map<std::string, std::int64_t> last_stream_step_;  // "topic [key]" -> last step of other streams
   std::uint64_t latest_time_ns_ = 0;
   std::int64_t notified_step_ = -1;
   std::chrono::steady_clock::time_point chunk_started_;

@@ -1,8 +1,8 @@
 # Multi-process integration tests: they start the real executables (constellation run, satellites, environment,
-# supervisor) on their own DDS domains.
-add_executable(integration_tests run_test.cpp crash_test.cpp cli_process.cpp)
-target_link_libraries(integration_tests PRIVATE cs_sim nlohmann_json::nlohmann_json GTest::gtest_main)
+# supervisor, recorder) on their own DDS domains.
+add_executable(integration_tests run_test.cpp crash_test.cpp recording_test.cpp cli_process.cpp)
+target_link_libraries(integration_tests PRIVATE cs_sim cs_dds cs_recording nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(integration_tests PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            CS_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(integration_tests constellation satellite environment supervisor)
+add_dependencies(integration_tests constellation satellite environment supervisor recorder)
 gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)

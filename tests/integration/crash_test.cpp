@@ -26,13 +26,16 @@ std::vector<pid_t> wait_for_children(pid_t launcher, std::size_t n) {
   return children_of(launcher);
 }
 
-// Starts a paced run of the default scenario and lets it run for 2 s; returns the launcher and its 5
+// Processes of a default-scenario run: 3 satellites, environment, supervisor, recorder.
+constexpr std::size_t kDefaultProcesses = 6;
+
+// Starts a paced run of the default scenario and lets it run for 2 s; returns the launcher and its
 // children.
 CliRun start_paced_run(const std::string& out, const std::string& realtime, const std::string& domain,
                        std::vector<pid_t>* kids) {
   CliRun r = start_cli({"run", kDefault, "--out", out, "--realtime", realtime, "--domain", domain},
                        out + "/cli.log");
-  *kids = wait_for_children(r.pid, 5);
+  *kids = wait_for_children(r.pid, kDefaultProcesses);
   std::this_thread::sleep_for(std::chrono::seconds(2));
   return r;
 }
@@ -41,7 +44,7 @@ TEST(Launcher, KillNineOfASatelliteIsDetectedAndNothingIsLeft) {
   const std::string out = temp_dir("crash");
   std::vector<pid_t> kids;
   CliRun r = start_paced_run(out, "50", "66", &kids);
-  ASSERT_EQ(kids.size(), 5u);
+  ASSERT_EQ(kids.size(), kDefaultProcesses);
   pid_t victim = -1;
   for (pid_t p : kids) {
     if (process_name(p) == "satellite") victim = p;
@@ -61,7 +64,7 @@ TEST(Launcher, InterruptStopsEveryProcess) {
   const std::string out = temp_dir("sigint");
   std::vector<pid_t> kids;
   CliRun r = start_paced_run(out, "20", "67", &kids);
-  ASSERT_EQ(kids.size(), 5u);
+  ASSERT_EQ(kids.size(), kDefaultProcesses);
   kill(r.pid, SIGINT);
   wait_cli(r, 15);
   EXPECT_EQ(r.exit_code, 130) << read_file(out + "/cli.log");

@@ -1,7 +1,7 @@
-// Tests of the generic XCDR1 decoder (common/recording/cdr_decoder.h) against what Fast CDR really writes: every
-// struct of idl/*.idl is filled with non-trivial values, serialized by its fastddsgen-generated type (the
-// PubSubType's serialize, plus big- and little-endian Cdr streams over poisoned buffers) and every decoded
-// field is compared. Also: errors, CSV layout, field units of every IDL field, decode speed.
+// Tests of the generic XCDR1 decoder (common/recording/cdr_decoder.h) against what Fast CDR really writes:
+// every struct of idl/*.idl is filled with non-trivial values, serialized by its fastddsgen-generated type
+// (the PubSubType's serialize, plus big- and little-endian Cdr streams over poisoned buffers) and every
+// decoded field is compared. Also: errors, CSV layout, field units of every IDL field, decode speed.
 #include "recording/cdr_decoder.h"
 
 #include <gtest/gtest.h>
@@ -238,7 +238,8 @@ TEST(CdrDecoder, SatelliteState) {
         .dv("q_body_to_eci", s.q_body_to_eci())
         .dv("omega_body_rad_s", s.omega_body_rad_s())
         .d("mass_kg", s.mass_kg());
-    check<constellation::SatelliteStatePubSubType>("SatelliteState.idl", "constellation::SatelliteState", s, e);
+    check<constellation::SatelliteStatePubSubType>("SatelliteState.idl", "constellation::SatelliteState", s,
+                                                   e);
   }
 }
 
@@ -306,7 +307,8 @@ TEST(CdrDecoder, FailureCommandOnItsOwn) {
 }
 
 TEST(CdrDecoder, ProcessStatusWithOctetArrayAndEnums) {
-  const char* roles[] = {"ROLE_SATELLITE", "ROLE_ENVIRONMENT", "ROLE_SUPERVISOR", "ROLE_RECORDER", "ROLE_TOOL"};
+  const char* roles[] = {"ROLE_SATELLITE", "ROLE_ENVIRONMENT", "ROLE_SUPERVISOR", "ROLE_RECORDER",
+                         "ROLE_TOOL"};
   const char* phases[] = {"PROC_STARTING", "PROC_READY", "PROC_RUNNING", "PROC_FINISHED", "PROC_FAILED"};
   for (int v = 0; v < kVariants; ++v) {
     SCOPED_TRACE(v);
@@ -319,7 +321,8 @@ TEST(CdrDecoder, ProcessStatusWithOctetArrayAndEnums) {
     p.step(123456789ULL * v);
     p.t_s(value(v, 2));
     p.wall_s(value(v, 3));
-    for (int k = 0; k < 32; ++k) p.state_digest()[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(k * 37 + v);
+    for (int k = 0; k < 32; ++k)
+      p.state_digest()[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(k * 37 + v);
     for (int k = 0; k < 3; ++k) p.r_eci_m()[k] = value(v, 4 + k);
     for (int k = 0; k < 3; ++k) p.v_eci_m_s()[k] = value(v, 7 + k);
     for (int k = 0; k < 4; ++k) p.q_body_to_eci()[k] = value(v, 10 + k);
@@ -337,7 +340,8 @@ TEST(CdrDecoder, ProcessStatusWithOctetArrayAndEnums) {
         .d("t_s", p.t_s())
         .d("wall_s", p.wall_s());
     for (int k = 0; k < 32; ++k)
-      e.u("state_digest[" + std::to_string(k) + "]", IdlKind::kOctet, p.state_digest()[static_cast<std::size_t>(k)]);
+      e.u("state_digest[" + std::to_string(k) + "]", IdlKind::kOctet,
+          p.state_digest()[static_cast<std::size_t>(k)]);
     e.dv("r_eci_m", p.r_eci_m())
         .dv("v_eci_m_s", p.v_eci_m_s())
         .dv("q_body_to_eci", p.q_body_to_eci())
@@ -463,8 +467,8 @@ TEST(CdrDecoder, EnvironmentModel) {
         .d("f107_sfu", m.f107_sfu())
         .d("f107_avg_sfu", m.f107_avg_sfu())
         .d("kp", m.kp());
-    check<constellation::EnvironmentModelPubSubType>("EnvironmentModel.idl", "constellation::EnvironmentModel", m,
-                                                     e);
+    check<constellation::EnvironmentModelPubSubType>("EnvironmentModel.idl",
+                                                     "constellation::EnvironmentModel", m, e);
   }
 }
 
@@ -491,8 +495,8 @@ TEST(CdrDecoder, EnvironmentSample) {
         .dv("b_eci_T", s.b_eci_T())
         .dv("sun_dir_eci", s.sun_dir_eci())
         .u("in_eclipse", IdlKind::kBool, s.in_eclipse());
-    check<constellation::EnvironmentSamplePubSubType>("EnvironmentSample.idl", "constellation::EnvironmentSample",
-                                                      s, e);
+    check<constellation::EnvironmentSamplePubSubType>("EnvironmentSample.idl",
+                                                      "constellation::EnvironmentSample", s, e);
   }
 }
 
@@ -515,7 +519,8 @@ TEST(CdrDecoder, AttitudeCommand) {
         .dv("plate_normal_lvlh", c.plate_normal_lvlh())
         .dv("q_body_to_lvlh", c.q_body_to_lvlh())
         .dv("u_commanded_m_s2", c.u_commanded_m_s2());
-    check<constellation::AttitudeCommandPubSubType>("AttitudeCommand.idl", "constellation::AttitudeCommand", c, e);
+    check<constellation::AttitudeCommandPubSubType>("AttitudeCommand.idl", "constellation::AttitudeCommand",
+                                                    c, e);
   }
 }
 
@@ -542,7 +547,8 @@ TEST(CdrDecoder, FailureRequestAndDecision) {
         .d("magnitude", q.magnitude())
         .u("now", IdlKind::kBool, q.now())
         .d("at_t_s", q.at_t_s());
-    check<constellation::FailureRequestPubSubType>("FailureRequest.idl", "constellation::FailureRequest", q, e);
+    check<constellation::FailureRequestPubSubType>("FailureRequest.idl", "constellation::FailureRequest", q,
+                                                   e);
 
     constellation::FailureDecision d;
     d.requester(text(std::size_t(v * 11 + 1) % 65, v));
@@ -556,17 +562,20 @@ TEST(CdrDecoder, FailureRequestAndDecision) {
         .u("accepted", IdlKind::kBool, d.accepted())
         .u("effective_step", IdlKind::kUInt64, d.effective_step())
         .s("reason", d.reason().to_string());
-    check<constellation::FailureDecisionPubSubType>("FailureRequest.idl", "constellation::FailureDecision", d, f);
+    check<constellation::FailureDecisionPubSubType>("FailureRequest.idl", "constellation::FailureDecision", d,
+                                                    f);
   }
 }
 
 // Runs after the per-type tests (gtest keeps the order of a file): a new IDL struct needs a decode test.
 TEST(CdrDecoder, ZzEveryIdlStructIsTested) {
   if (tested_structs().empty()) GTEST_SKIP() << "run with the per-type tests";
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(CS_SOURCE_DIR) / "idl")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(CS_SOURCE_DIR) / "idl")) {
     if (entry.path().extension() != ".idl") continue;
     for (const auto& name : IdlSchema::parse(read_text(entry.path())).struct_names())
-      EXPECT_TRUE(tested_structs().count(name)) << name << " (" << entry.path().filename() << ") has no decode test";
+      EXPECT_TRUE(tested_structs().count(name))
+          << name << " (" << entry.path().filename() << ") has no decode test";
   }
 }
 
@@ -628,16 +637,22 @@ TEST(CdrDecoder, NestedStructsMultiDimArraysNestedSequencesBothEndians) {
     Writer w(big);
     w.put<std::int32_t>(-5).put<double>(2.5).str("abc");
     for (int k = 0; k < 6; ++k) w.put<std::int16_t>(static_cast<std::int16_t>(k * 1000 - 2500));
-    w.put<std::uint32_t>(2).put<std::uint32_t>(0).put<std::uint32_t>(2).put<std::uint32_t>(7).put<std::uint32_t>(9);
+    w.put<std::uint32_t>(2)
+        .put<std::uint32_t>(0)
+        .put<std::uint32_t>(2)
+        .put<std::uint32_t>(7)
+        .put<std::uint32_t>(9);
     w.put<std::int32_t>(1).put<double>(-1.0).str("").put<std::int32_t>(2).put<double>(1e-300).str("xy");
-    w.put<std::int8_t>(-128).put<std::uint8_t>(255).put<char>('Q').put<float>(0.1f).put<std::int64_t>(INT64_MIN);
+    w.put<std::int8_t>(-128).put<std::uint8_t>(255).put<char>('Q').put<float>(0.1f).put<std::int64_t>(
+        INT64_MIN);
     w.put<std::uint8_t>(1);
     const DecodedMessage m = decoder.decode(w.bytes().data(), w.bytes().size());
     Expected e;
     // Only inner.id is key: Inner has a @key of its own.
     e.i("inner.id", IdlKind::kInt32, -5, true).d("inner.x", 2.5).s("inner.name", "abc");
     for (int k = 0; k < 6; ++k)
-      e.i("m[" + std::to_string(k / 3) + "][" + std::to_string(k % 3) + "]", IdlKind::kInt16, k * 1000 - 2500);
+      e.i("m[" + std::to_string(k / 3) + "][" + std::to_string(k % 3) + "]", IdlKind::kInt16,
+          k * 1000 - 2500);
     e.e("colors[1][0]", "GREEN", 7).e("colors[1][1]", "9", 9);
     e.i("pair[0].id", IdlKind::kInt32, 1).d("pair[0].x", -1.0).s("pair[0].name", "");
     e.i("pair[1].id", IdlKind::kInt32, 2).d("pair[1].x", 1e-300).s("pair[1].name", "xy");
@@ -692,8 +707,8 @@ std::string decode_error(const CdrDecoder& decoder, const Bytes& b) {
 }
 
 TEST(CdrDecoder, Errors) {
-  const IdlSchema schema = IdlSchema::parse(
-      "module m { struct S { string<4> s; sequence<long, 2> q; boolean b; }; };");
+  const IdlSchema schema =
+      IdlSchema::parse("module m { struct S { string<4> s; sequence<long, 2> q; boolean b; }; };");
   const CdrDecoder decoder(*schema.find_struct("m::S"));
   auto good = [] {
     Writer w(false);
@@ -704,7 +719,8 @@ TEST(CdrDecoder, Errors) {
   EXPECT_EQ(decode_error(decoder, Bytes{0x00}), "m::S: payload of 1 byte(s) has no header");
   Bytes pl = good();
   pl[1] = 0x03;  // PL_CDR_LE
-  EXPECT_EQ(decode_error(decoder, pl), "m::S: unsupported encapsulation 0x0003 (CDR_BE 0x0000 or CDR_LE 0x0001)");
+  EXPECT_EQ(decode_error(decoder, pl),
+            "m::S: unsupported encapsulation 0x0003 (CDR_BE 0x0000 or CDR_LE 0x0001)");
   Bytes xcdr2 = good();
   xcdr2[1] = 0x07;
   EXPECT_THROW(decoder.decode(xcdr2.data(), xcdr2.size()), CdrDecodeError);
@@ -728,7 +744,8 @@ TEST(CdrDecoder, Errors) {
   }
   Bytes shortened = good();
   shortened.pop_back();
-  EXPECT_EQ(decode_error(decoder, shortened), "m::S: payload too short: 'b' needs 1 byte(s) at offset 28 of 28");
+  EXPECT_EQ(decode_error(decoder, shortened),
+            "m::S: payload too short: 'b' needs 1 byte(s) at offset 28 of 28");
   // A huge count is refused before looping.
   const IdlSchema unb = IdlSchema::parse("struct U { sequence<double> q; };");
   Writer w(true);
@@ -798,8 +815,9 @@ TEST(CdrDecoder, CsvLayoutWidensSequencesToTheLongest) {
   }
   CsvLayout layout(decoder);
   layout.observe(messages[0]);
-  EXPECT_EQ(layout.paths(), (std::vector<std::string>{"run_id", "grant_number", "phase", "first_step",
-                                                      "granted_through_step", "total_steps", "step_s", "reason"}));
+  EXPECT_EQ(layout.paths(),
+            (std::vector<std::string>{"run_id", "grant_number", "phase", "first_step", "granted_through_step",
+                                      "total_steps", "step_s", "reason"}));
   EXPECT_THROW(layout.row(messages[1]), std::logic_error);
   for (const auto& m : messages) layout.observe(m);
   const std::vector<std::string> header = layout.header();
@@ -822,12 +840,11 @@ TEST(CdrDecoder, CsvLayoutWidensSequencesToTheLongest) {
   const CdrDecoder sd(*sat.find_struct("constellation::SatelliteState"));
   CsvLayout sl(sd);
   EXPECT_EQ(sl.header(),
-            (std::vector<std::string>{"sat_id", "step", "t_s (s)", "r_eci_m[0] (m)", "r_eci_m[1] (m)",
-                                      "r_eci_m[2] (m)", "v_eci_m_s[0] (m/s)", "v_eci_m_s[1] (m/s)",
-                                      "v_eci_m_s[2] (m/s)", "q_body_to_eci[0]", "q_body_to_eci[1]",
-                                      "q_body_to_eci[2]", "q_body_to_eci[3]", "omega_body_rad_s[0] (rad/s)",
-                                      "omega_body_rad_s[1] (rad/s)", "omega_body_rad_s[2] (rad/s)",
-                                      "mass_kg (kg)"}));
+            (std::vector<std::string>{
+                "sat_id", "step", "t_s (s)", "r_eci_m[0] (m)", "r_eci_m[1] (m)", "r_eci_m[2] (m)",
+                "v_eci_m_s[0] (m/s)", "v_eci_m_s[1] (m/s)", "v_eci_m_s[2] (m/s)", "q_body_to_eci[0]",
+                "q_body_to_eci[1]", "q_body_to_eci[2]", "q_body_to_eci[3]", "omega_body_rad_s[0] (rad/s)",
+                "omega_body_rad_s[1] (rad/s)", "omega_body_rad_s[2] (rad/s)", "mass_kg (kg)"}));
 }
 
 // The unit of every field of idl/*.idl: a new field with an unknown suffix must be added here consciously.
@@ -912,15 +929,16 @@ TEST(IdlFieldUnits, EveryIdlField) {
   };
   for (const auto& [name, unit] : kUnits) EXPECT_EQ(unit_of_field(name), unit) << name;
   int fields = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(CS_SOURCE_DIR) / "idl")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(CS_SOURCE_DIR) / "idl")) {
     if (entry.path().extension() != ".idl") continue;
     const IdlSchema schema = IdlSchema::parse(read_text(entry.path()));
     for (const auto& s : schema.struct_names())
       for (const auto& f : schema.find_struct(s)->fields) {
         ++fields;
-        EXPECT_TRUE(kUnits.count(f.name)) << s << "." << f.name << " (" << entry.path().filename()
-                                          << "): add it to this table, unit_of_field gives '"
-                                          << unit_of_field(f.name) << "'";
+        EXPECT_TRUE(kUnits.count(f.name))
+            << s << "." << f.name << " (" << entry.path().filename()
+            << "): add it to this table, unit_of_field gives '" << unit_of_field(f.name) << "'";
       }
   }
   EXPECT_GT(fields, 80);

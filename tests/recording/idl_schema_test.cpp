@@ -18,7 +18,9 @@ std::string read_text(const std::filesystem::path& p) {
   return ss.str();
 }
 
-std::string idl(const std::string& name) { return read_text(std::filesystem::path(CS_SOURCE_DIR) / "idl" / name); }
+std::string idl(const std::string& name) {
+  return read_text(std::filesystem::path(CS_SOURCE_DIR) / "idl" / name);
+}
 
 const IdlField& field(const IdlStruct& s, const std::string& name) {
   for (const auto& f : s.fields)
@@ -37,7 +39,8 @@ std::string error_of(const std::string& text) {
 
 TEST(IdlSchema, ParsesEveryShippedIdlFile) {
   int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(CS_SOURCE_DIR) / "idl")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(CS_SOURCE_DIR) / "idl")) {
     if (entry.path().extension() != ".idl") continue;
     SCOPED_TRACE(entry.path().string());
     const IdlSchema s = IdlSchema::parse(read_text(entry.path()));
@@ -138,6 +141,10 @@ TEST(IdlSchema, DigestExcludeMarker) {
   // Only a comment line of its own counts.
   EXPECT_FALSE(IdlSchema::parse("struct A { long x; }; // @digest exclude: no\n").digest_excluded());
   EXPECT_FALSE(IdlSchema::parse("// about @digest exclude\nstruct A { long x; };\n").digest_excluded());
+  const IdlSchema two = IdlSchema::parse("struct A { long x; long y;  // of y\n long z; };");
+  EXPECT_EQ(two.find_struct("A")->fields[0].comment, "");
+  EXPECT_EQ(two.find_struct("A")->fields[1].comment, "of y");
+  EXPECT_EQ(two.find_struct("A")->fields[2].comment, "");
 }
 
 TEST(IdlSchema, EveryPrimitiveType) {
@@ -149,11 +156,11 @@ TEST(IdlSchema, EveryPrimitiveType) {
     };)");
   const IdlStruct* p = s.find_struct("P");
   ASSERT_NE(p, nullptr);
-  const IdlKind expected[] = {IdlKind::kBool,   IdlKind::kOctet,  IdlKind::kChar,   IdlKind::kInt8,
-                              IdlKind::kUInt8,  IdlKind::kInt16,  IdlKind::kUInt16, IdlKind::kInt32,
-                              IdlKind::kUInt32, IdlKind::kInt64,  IdlKind::kUInt64, IdlKind::kInt16,
-                              IdlKind::kUInt16, IdlKind::kInt32,  IdlKind::kUInt32, IdlKind::kInt64,
-                              IdlKind::kUInt64, IdlKind::kFloat,  IdlKind::kDouble, IdlKind::kString,
+  const IdlKind expected[] = {IdlKind::kBool,   IdlKind::kOctet, IdlKind::kChar,   IdlKind::kInt8,
+                              IdlKind::kUInt8,  IdlKind::kInt16, IdlKind::kUInt16, IdlKind::kInt32,
+                              IdlKind::kUInt32, IdlKind::kInt64, IdlKind::kUInt64, IdlKind::kInt16,
+                              IdlKind::kUInt16, IdlKind::kInt32, IdlKind::kUInt32, IdlKind::kInt64,
+                              IdlKind::kUInt64, IdlKind::kFloat, IdlKind::kDouble, IdlKind::kString,
                               IdlKind::kString};
   ASSERT_EQ(p->fields.size(), std::size(expected));
   for (std::size_t k = 0; k < p->fields.size(); ++k) EXPECT_EQ(p->fields[k].type->kind, expected[k]) << k;
@@ -190,8 +197,8 @@ module outer {
 };
 module outer { struct Reopened { inner::Color c; }; };
 )");
-  EXPECT_EQ(s.struct_names(), (std::vector<std::string>{"outer::inner::Point", "outer::Shape", "outer::Derived",
-                                                        "outer::Reopened"}));
+  EXPECT_EQ(s.struct_names(), (std::vector<std::string>{"outer::inner::Point", "outer::Shape",
+                                                        "outer::Derived", "outer::Reopened"}));
   const IdlStruct* sh = s.find_struct("::outer::Shape");
   ASSERT_NE(sh, nullptr);
   EXPECT_TRUE(field(*sh, "name").key);
@@ -231,14 +238,17 @@ module outer { struct Reopened { inner::Color c; }; };
 TEST(IdlSchema, ErrorsCarryLineAndColumn) {
   EXPECT_EQ(error_of("struct A {\n  Foo x;\n};"), "2:3: unknown type 'Foo'");
   EXPECT_EQ(error_of("struct A {\n  long x\n};"), "3:1: expected ';', found '}'");
-  EXPECT_EQ(error_of("struct A { long x[0]; };"), "1:19: bad array dimension '0': a positive 32-bit integer is expected");
+  EXPECT_EQ(error_of("struct A { long x[0]; };"),
+            "1:19: bad array dimension '0': a positive 32-bit integer is expected");
   EXPECT_EQ(error_of("/* open"), "1:1: unterminated /* comment");
   EXPECT_EQ(error_of("struct A { long x; long x; };"), "1:25: member 'x' appears twice in 'A'");
   EXPECT_EQ(error_of("module m { struct A { long x; };"), "1:8: module 'm' is not closed");
-  EXPECT_EQ(error_of("union U switch (long) { case 1: long x; };"), "1:1: 'union' is not supported by this IDL parser");
+  EXPECT_EQ(error_of("union U switch (long) { case 1: long x; };"),
+            "1:1: 'union' is not supported by this IDL parser");
   EXPECT_EQ(error_of("struct A { wstring w; };"), "1:12: type 'wstring' is not supported by this IDL parser");
   EXPECT_EQ(error_of("struct A { long double x; };"), "1:12: 'long double' is not supported");
-  EXPECT_EQ(error_of("@mutable struct A { long x; };"), "1:1: @mutable types are not supported (PL_CDR encoding)");
+  EXPECT_EQ(error_of("@mutable struct A { long x; };"),
+            "1:1: @mutable types are not supported (PL_CDR encoding)");
   EXPECT_EQ(error_of("struct A { @optional long x; };"), "1:12: @optional members are not supported");
   EXPECT_EQ(error_of("struct A; struct B { A a; };"),
             "1:22: struct 'A' is used before it is defined (recursive types are not supported)");
@@ -248,7 +258,8 @@ TEST(IdlSchema, ErrorsCarryLineAndColumn) {
   EXPECT_EQ(error_of("struct A { sequence<long, 99999999999> s; };"),
             "1:27: bad sequence bound '99999999999': a positive 32-bit integer is expected");
   EXPECT_EQ(error_of("struct A { long x; }"), "1:21: expected ';', found end of input");
-  EXPECT_EQ(error_of("module m { struct A { long x; }; };\nstruct B { m::A a; A b; };"), "2:20: unknown type 'A'");
+  EXPECT_EQ(error_of("module m { struct A { long x; }; };\nstruct B { m::A a; A b; };"),
+            "2:20: unknown type 'A'");
   EXPECT_THROW(IdlSchema::parse("struct A { long x; };\nstruct A { long y; };"), IdlParseError);
   try {
     IdlSchema::parse("\n\n   struct {");

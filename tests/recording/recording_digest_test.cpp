@@ -11,7 +11,10 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <tuple>
 
+#include "AdcsTelemetry.h"
+#include "AdcsTelemetryPubSubTypes.h"
 #include "Event.h"
 #include "EventPubSubTypes.h"
 #include "ProcessStatus.h"
@@ -45,6 +48,12 @@ struct Message {
   DecodedMessage m;
 };
 
+std::string digest_of_messages(const std::vector<Message>& messages) {
+  RecordingDigest d;
+  for (const auto& m : messages) d.add(m.topic, m.m);
+  return d.hex();
+}
+
 // Three topics of a small run: satellite states, relative states (two keys), events (several per step).
 class RecordingDigestTest : public ::testing::Test {
  protected:
@@ -63,7 +72,8 @@ class RecordingDigestTest : public ::testing::Test {
         s.t_s(10.0 * static_cast<double>(step));
         for (int k = 0; k < 3; ++k) s.r_eci_m()[k] = 6.9e6 * std::cos(0.001 * static_cast<double>(step) + k);
         s.mass_kg(3.5);
-        messages_.push_back({"constellation/SatelliteState", roundtrip<constellation::SatelliteStatePubSubType>(sat_, s)});
+        messages_.push_back(
+            {"constellation/SatelliteState", roundtrip<constellation::SatelliteStatePubSubType>(sat_, s)});
       }
       for (const char* deputy : {"sat-2", "sat-10"}) {
         constellation::RelativeState r;
@@ -71,7 +81,8 @@ class RecordingDigestTest : public ::testing::Test {
         r.deputy_id(deputy);
         r.step(step);
         r.r_lvlh_m()[0] = static_cast<double>(step) * 0.25;
-        messages_.push_back({"constellation/RelativeState", roundtrip<constellation::RelativeStatePubSubType>(rel_, r)});
+        messages_.push_back(
+            {"constellation/RelativeState", roundtrip<constellation::RelativeStatePubSubType>(rel_, r)});
       }
       for (const char* code : {"mode_change", "failure_applied"}) {
         constellation::Event e;
@@ -157,9 +168,9 @@ TEST_F(RecordingDigestTest, ExcludedTopicsStayOut) {
     p.wall_s(0.001 * static_cast<double>(++wall_clock));
     EXPECT_FALSE(with_status.add("constellation/ProcessStatus", ps,
                                  roundtrip<constellation::ProcessStatusPubSubType>(decoder, p)));
-    const IdlSchema& schema = m.topic == "constellation/Event" ? ev_schema_
+    const IdlSchema& schema = m.topic == "constellation/Event"           ? ev_schema_
                               : m.topic == "constellation/RelativeState" ? rel_schema_
-                                                                          : sat_schema_;
+                                                                         : sat_schema_;
     EXPECT_TRUE(with_status.add(m.topic, schema, m.m));
   }
   EXPECT_EQ(with_status.message_count(), messages_.size());
@@ -213,9 +224,9 @@ TEST(RecordingDigest, FormatMatchesTheDocumentation) {
   auto canonical = [&](std::uint64_t step, const std::string& id, double x, std::int32_t n) {
     std::uint64_t xb;
     std::memcpy(&xb, &x, 8);
-    return str("id") + char(13) + str(id) + str("step") + char(10) + u64(step) + str("x") + char(12) + u64(xb) +
-           str("n") + char(7) + u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(n))) + str("e") +
-           char(14) + u32(1);
+    return str("id") + char(13) + str(id) + str("step") + char(10) + u64(step) + str("x") + char(12) +
+           u64(xb) + str("n") + char(7) + u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(n))) +
+           str("e") + char(14) + u32(1);
   };
   EXPECT_EQ(RecordingDigest::canonical_bytes(make(256, "b", 1.5, -2)), canonical(256, "b", 1.5, -2));
   EXPECT_EQ(RecordingDigest::canonical_bytes(make(256, "b", 1.5, -2), true), str("id") + char(13) + str("b"));
@@ -238,6 +249,45 @@ TEST(RecordingDigest, FormatMatchesTheDocumentation) {
   append("T", canonical(256, "b", 1.5, -2));
   EXPECT_EQ(d.hex(), sha256_hex(expected));
   EXPECT_EQ(d.message_count(), 5u);
+}
+
+// The documented definition, implemented naively, on messages of one topic with different shapes (sequence
+// lengths) that tie on step and key.
+TEST(RecordingDigest, SameAsNaiveDefinitionWithMixedShapes) {
+  const IdlSchema schema = IdlSchema::parse(read_text("AdcsTelemetry.idl"));
+  const CdrDecoder decoder(*schema.find_struct("constellation::AdcsTelemetry"));
+  std::mt19937 rng(7);
+  std::vector<Message> messages;
+  for (int k = 0; k < 400; ++k) {
+    constellation::AdcsTelemetry a;
+    a.sat_id(std::string(1 + rng() % 3, static_cast<char>('a' + rng() % 3)));
+    a.step(rng() % 4);
+    for (std::uint32_t w = rng() % 4; w > 0; --w)
+      a.wheel_momentum_Nms().push_back(static_cast<double>(rng() % 3));
+    a.mode(rng() % 2 ? "4-wheel" : "3");
+    messages.push_back(
+        {rng() % 5 ? "adcs" : "adcs-b", roundtrip<constellation::AdcsTelemetryPubSubType>(decoder, a)});
+  }
+  struct Row {
+    std::string topic;
+    std::uint64_t step;
+    std::string key, all;
+  };
+  std::vector<Row> rows;
+  for (const auto& m : messages)
+    rows.push_back({m.topic, m.m.find("step")->u, RecordingDigest::canonical_bytes(m.m, true),
+                    RecordingDigest::canonical_bytes(m.m)});
+  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+    return std::tie(a.topic, a.step, a.key, a.all) < std::tie(b.topic, b.step, b.key, b.all);
+  });
+  std::string stream;
+  auto u32 = [](std::size_t v) {
+    std::string s;
+    for (int k = 0; k < 4; ++k) s.push_back(static_cast<char>(v >> (8 * k)));
+    return s;
+  };
+  for (const auto& r : rows) stream += u32(r.topic.size()) + r.topic + u32(r.all.size()) + r.all;
+  EXPECT_EQ(digest_of_messages(messages), sha256_hex(stream));
 }
 
 TEST(RecordingDigest, ManyMessages) {
@@ -265,7 +315,8 @@ TEST(RecordingDigest, ManyMessages) {
   EXPECT_EQ(a.message_count(), static_cast<std::uint64_t>(kN));
   EXPECT_EQ(a.hex(), b.hex());
   EXPECT_EQ(a.hex(), a.hex());
-  std::printf("canonical bytes of one SatelliteState: %zu\n", RecordingDigest::canonical_bytes(some[0]).size());
+  std::printf("canonical bytes of one SatelliteState: %zu\n",
+              RecordingDigest::canonical_bytes(some[0]).size());
 }
 
 }  // namespace
