@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <thread>
 
@@ -108,14 +109,21 @@ TEST(Recording, CountsAreExactFor16SatellitesOverOneOrbit) {
               bytes / static_cast<double>(n * k));
 }
 
-// Kills one process of a paced default run after 2 s; returns the recording's content and the launcher's log.
+// Kills one process of a paced default run once it has recorded a few hundred steps; returns the recording's content and the launcher's log.
 RecordingContent run_and_kill(const std::string& name, const std::string& victim_name, const std::string& domain,
                               std::string* log, std::string* out_dir) {
   const std::string out = temp_dir(name);
   CliRun r = start_cli({"run", kDefault, "--out", out, "--realtime", "300", "--domain", domain}, out + "/cli.log");
   auto kids = wait_for_children(r.pid, 6);
   EXPECT_EQ(kids.size(), 6u);
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  // Kill once the recording holds a few hundred steps (written chunks), however long the start-up took.
+  const std::string file = out + "/recording.mcap";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::error_code ec;
+  while (std::chrono::steady_clock::now() < deadline &&
+         (!std::filesystem::exists(file) || std::filesystem::file_size(file, ec) < 120000)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
   pid_t victim = -1;
   for (pid_t p : kids) {
     if (process_name(p) == victim_name) victim = p;
@@ -138,7 +146,7 @@ TEST(Recording, KilledSatelliteLeavesAClosedFileWithEveryStepBeforeTheKill) {
   EXPECT_TRUE(c.report.has_footer) << log;
   const auto last = contiguous_prefixes(c);
   ASSERT_EQ(last.size(), 3u);
-  // 3 s at 300x real time: several hundred steps recorded before the kill, none missing.
+  // Several hundred steps recorded before the kill, none missing.
   for (const auto& [sat, k] : last) EXPECT_GT(k, 200u) << sat;
   EXPECT_TRUE(read_json(out + "/summary.json").contains("recording")) << log;
 }
@@ -150,7 +158,7 @@ TEST(Recording, KilledRecorderLeavesAReadablePrefix) {
   EXPECT_FALSE(c.report.has_footer);  // killed: no summary, the readers take what was written
   const auto last = contiguous_prefixes(c);
   ASSERT_EQ(last.size(), 3u);
-  // Chunks are written at least once per second (chunk_max_wall_s): at most ~1 s of the run is lost.
+  // Chunks are written at least once per second (chunk_max_wall_s): what was flushed before the kill stays.
   for (const auto& [sat, k] : last) EXPECT_GT(k, 100u) << sat;
 }
 

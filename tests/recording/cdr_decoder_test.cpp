@@ -568,13 +568,21 @@ TEST(CdrDecoder, FailureRequestAndDecision) {
 }
 
 // Runs after the per-type tests (gtest keeps the order of a file): a new IDL struct needs a decode test.
-TEST(CdrDecoder, ZzEveryIdlStructIsTested) {
-  if (tested_structs().empty()) GTEST_SKIP() << "run with the per-type tests";
+// The types the tests above decode (ctest runs every test in its own process, so the list is explicit; a
+// new IDL struct fails here until it gets its decode test and its name is added).
+const std::set<std::string> kTypesWithDecodeTests = {
+    "constellation::SatelliteState",   "constellation::RunControl",       "constellation::FailureCommand",
+    "constellation::ProcessStatus",    "constellation::AdcsTelemetry",    "constellation::RelativeState",
+    "constellation::Event",            "constellation::EnvironmentModel", "constellation::EnvironmentSample",
+    "constellation::AttitudeCommand",  "constellation::FailureRequest",   "constellation::FailureDecision"};
+
+TEST(CdrDecoder, EveryIdlStructHasADecodeTest) {
+  for (const auto& name : tested_structs()) EXPECT_TRUE(kTypesWithDecodeTests.count(name)) << name;
   for (const auto& entry :
        std::filesystem::directory_iterator(std::filesystem::path(CS_SOURCE_DIR) / "idl")) {
     if (entry.path().extension() != ".idl") continue;
     for (const auto& name : IdlSchema::parse(read_text(entry.path())).struct_names())
-      EXPECT_TRUE(tested_structs().count(name))
+      EXPECT_TRUE(kTypesWithDecodeTests.count(name))
           << name << " (" << entry.path().filename() << ") has no decode test";
   }
 }
