@@ -1,1 +1,1 @@
-cs_unit_test(recording_tests cs_recording cs_topics)
+cs_unit_test(recording_tests cs_recording cs_topics cs_idl_text)
