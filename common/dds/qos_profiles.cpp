@@ -66,6 +66,10 @@ fdds::DataWriterQos latched_writer_qos(bool keep_all) {
     q.history().depth = 1;
   }
   q.resource_limits().allocated_samples = 4;
+  // A reader matched after a sample was written learns of it at the writer's next heartbeat, and a writer
+  // waiting for acknowledgements before it leaves hears them after one: Fast DDS's default 3 s period made
+  // start-up and shut-down take 3 s at random. 100 ms, as for the streams.
+  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
   no_data_sharing(q);
   return q;

@@ -43,7 +43,8 @@ void RawPayloadType::deleteData(void* data) { delete static_cast<RawSample*>(dat
 bool RawPayloadType::getKey(void* data, InstanceHandle_t* handle, bool) {
   if (!m_isGetKeyDefined) return false;
   const auto* s = static_cast<const RawSample*>(data);
-  for (std::size_t i = 0; i < s->key_hash.size(); ++i) handle->value[static_cast<std::uint8_t>(i)] = s->key_hash[i];
+  for (std::size_t i = 0; i < s->key_hash.size(); ++i)
+    handle->value[static_cast<std::uint8_t>(i)] = s->key_hash[i];
   return true;
 }
 

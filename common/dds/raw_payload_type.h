@@ -19,7 +19,8 @@ struct RawSample {
 
 class RawPayloadType : public eprosima::fastdds::dds::TopicDataType {
  public:
-  // type_name must equal the writers' (e.g. "constellation::SatelliteState"); keyed must equal their topic kind.
+  // type_name must equal the writers' (e.g. "constellation::SatelliteState"); keyed must equal their topic
+  // kind.
   RawPayloadType(const std::string& type_name, bool keyed, std::uint32_t max_serialized_size = 64 * 1024);
 
   bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override;

@@ -141,12 +141,11 @@ fdds::Subscriber* RunParticipant::subscriber_in(const std::vector<std::string>& 
 }
 
 void RunParticipant::wait_for_acknowledgments(double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(timeout_s));
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(timeout_s));
   for (auto* w : writers_) {
-    const double left =
-        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0) return;
     w->wait_for_acknowledgments(seconds(left));
   }

@@ -91,7 +91,8 @@ CsvExportResult export_csv(const std::string& recording, const std::string& dir,
     auto f = std::make_unique<std::ofstream>(path);
     if (!*f) throw std::runtime_error("cannot write " + path);
     *f << "log_time_ns";
-    for (const auto& c : cols.columns()) *f << ',' << csv_cell(csv_column_name(c, unit_of_field(leaf_name(c))));
+    for (const auto& c : cols.columns())
+      *f << ',' << csv_cell(csv_column_name(c, unit_of_field(leaf_name(c))));
     *f << '\n';
     result.file_of_topic[topic] = path;
     result.rows_of_topic[topic] = 0;

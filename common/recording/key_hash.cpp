@@ -38,7 +38,9 @@ std::array<std::uint8_t, 16> key_hash(const DecodedMessage& m) {
         cdr.put_string(f.s);
         unbounded = true;
         break;
-      case IdlKind::kEnum: cdr.put(f.enum_value, 4); break;
+      case IdlKind::kEnum:
+        cdr.put(f.enum_value, 4);
+        break;
       case IdlKind::kFloat: {
         float x = static_cast<float>(f.d);
         std::uint32_t u;
@@ -52,10 +54,15 @@ std::array<std::uint8_t, 16> key_hash(const DecodedMessage& m) {
         cdr.put(u, 8);
         break;
       }
-      case IdlKind::kInt8: case IdlKind::kInt16: case IdlKind::kInt32: case IdlKind::kInt64:
+      case IdlKind::kInt8:
+      case IdlKind::kInt16:
+      case IdlKind::kInt32:
+      case IdlKind::kInt64:
         cdr.put(static_cast<std::uint64_t>(f.i), idl_primitive_size(f.kind));
         break;
-      default: cdr.put(f.u, idl_primitive_size(f.kind)); break;
+      default:
+        cdr.put(f.u, idl_primitive_size(f.kind));
+        break;
     }
   }
   std::array<std::uint8_t, 16> h{};

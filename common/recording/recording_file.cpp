@@ -30,7 +30,8 @@ const ChannelType& RecordingFile::channel_type(std::uint16_t channel_id) {
   auto parsed = parsed_.find(sc->first);
   if (parsed == parsed_.end()) {
     try {
-      parsed = parsed_.emplace(sc->first, std::make_unique<IdlSchema>(IdlSchema::parse(sc->second.data))).first;
+      parsed =
+          parsed_.emplace(sc->first, std::make_unique<IdlSchema>(IdlSchema::parse(sc->second.data))).first;
     } catch (const std::exception& e) {
       t.problem = std::string("schema does not parse: ") + e.what();
       return types_[channel_id] = t;
@@ -42,7 +43,8 @@ const ChannelType& RecordingFile::channel_type(std::uint16_t channel_id) {
   return types_[channel_id] = t;
 }
 
-McapReadReport RecordingFile::for_each(const Visitor& visit, const std::set<std::string>& topics, bool decode) {
+McapReadReport RecordingFile::for_each(const Visitor& visit, const std::set<std::string>& topics,
+                                       bool decode) {
   return reader_.read([&](const McapMessageView& m) {
     const ChannelType& t = channel_type(m.channel_id);
     if (!topics.empty() && (t.channel == nullptr || topics.count(t.channel->topic) == 0)) return;

@@ -15,9 +15,9 @@ namespace cs::recording {
 
 struct ChannelType {
   const McapChannel* channel = nullptr;
-  const McapSchema* schema = nullptr;   // null: the channel has no schema
-  const IdlStruct* type = nullptr;      // null: the schema is not omgidl or does not parse (see problem)
-  bool digest_excluded = false;         // the type's IDL says its content is not reproducible
+  const McapSchema* schema = nullptr;  // null: the channel has no schema
+  const IdlStruct* type = nullptr;     // null: the schema is not omgidl or does not parse (see problem)
+  bool digest_excluded = false;        // the type's IDL says its content is not reproducible
   std::string problem;
 };
 

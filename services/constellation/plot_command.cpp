@@ -1,11 +1,11 @@
 // `constellation plot FILE --out DIR`: exports the recording to DIR/data (CSV + run_info.json) and runs the
 // report script (tools/plot/plot_run.py, Debian's matplotlib through /usr/bin/python3) over it.
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -40,7 +40,8 @@ nlohmann::json run_info(const std::string& recording, const recording::CsvExport
   nlohmann::json j;
   j["recording"] = fs::absolute(recording).string();
   j["run_id"] = run.count("run_id") ? run.at("run_id") : "";
-  j["scenario_name"] = run.count("scenario_name") ? run.at("scenario_name") : fs::path(recording).stem().string();
+  j["scenario_name"] =
+      run.count("scenario_name") ? run.at("scenario_name") : fs::path(recording).stem().string();
   if (run.count("epoch_utc")) j["epoch_utc"] = run.at("epoch_utc");
   if (run.count("step_s")) j["step_s"] = std::stod(run.at("step_s"));
   if (run.count("duration_s")) j["duration_s"] = std::stod(run.at("duration_s"));

@@ -18,27 +18,32 @@ namespace cs {
 using namespace recording;
 
 void add_recording_commands(CLI::App& app, RecordingCommandOptions& o) {
-  auto* info = app.add_subcommand("info", "what a recording holds: topics, types, message counts, time range");
+  auto* info =
+      app.add_subcommand("info", "what a recording holds: topics, types, message counts, time range");
   info->add_option("file", o.file, "recording (.mcap)")->required()->check(CLI::ExistingFile);
 
-  auto* exp = app.add_subcommand("export", "export a recording to CSV: one file per topic, IDL fields as columns");
+  auto* exp =
+      app.add_subcommand("export", "export a recording to CSV: one file per topic, IDL fields as columns");
   exp->add_option("file", o.file, "recording (.mcap)")->required()->check(CLI::ExistingFile);
   exp->add_option("--csv", o.csv_dir, "output folder for the CSV files")->required();
   exp->add_option("--topics", o.topics, "only these topics (e.g. cs/satellite_state)")->delimiter(',');
 
-  auto* dig = app.add_subcommand("digest", "SHA-256 of a recording's reproducible content in canonical order");
+  auto* dig =
+      app.add_subcommand("digest", "SHA-256 of a recording's reproducible content in canonical order");
   dig->add_option("file", o.file, "recording (.mcap)")->required()->check(CLI::ExistingFile);
 
   auto* rep = app.add_subcommand("replay", "republish a recording onto a DDS domain at simulated-time pace");
   rep->add_option("file", o.file, "recording (.mcap)")->required()->check(CLI::ExistingFile);
   rep->add_option("--rate", o.rate, "simulated seconds per wall second (default 1; 0 = as fast as possible)")
       ->check(CLI::NonNegativeNumber);
-  rep->add_flag("--step", o.stepwise, "stepwise: each simulated step is acknowledged by the readers before the next");
+  rep->add_flag("--step", o.stepwise,
+                "stepwise: each simulated step is acknowledged by the readers before the next");
   rep->add_option("--topics", o.topics, "only these topics")->delimiter(',');
   rep->add_option("--domain", o.domain_id, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
   rep->add_option("--transport", o.transport, "shm (default) | udp-localhost | udp")
       ->check(CLI::IsMember({"shm", "udp-localhost", "udp"}));
-  rep->add_option("--run-id", o.run_id, "publish as this run (partition cs.<run-id>; default: the recorded run)");
+  rep->add_option("--run-id", o.run_id,
+                  "publish as this run (partition cs.<run-id>; default: the recorded run)");
   rep->add_option("--wait-for-readers", o.wait_readers_s, "wait up to N s for a reader before publishing");
 
   auto* plot = app.add_subcommand("plot", "PNG figures and an index.html report of a recording");
@@ -72,8 +77,8 @@ void print_completeness(const McapReadReport& r) {
   if (r.has_footer && r.has_summary) {
     std::cout << "complete: yes (summary and footer present)\n";
   } else {
-    std::cout << "complete: NO - " << (r.truncated ? r.truncation_detail : "no summary/footer")
-              << "; the " << r.messages << " messages before it are readable\n";
+    std::cout << "complete: NO - " << (r.truncated ? r.truncation_detail : "no summary/footer") << "; the "
+              << r.messages << " messages before it are readable\n";
   }
 }
 
@@ -125,8 +130,10 @@ int info_command(const RecordingCommandOptions& o) {
   }
   std::size_t w = 5;
   for (const auto& [topic, ti] : topics) w = std::max(w, topic.size());
-  std::cout << std::left << std::setw(static_cast<int>(w)) << "topic" << "  " << std::setw(34) << "type"
-            << std::right << std::setw(10) << "messages" << std::setw(12) << "bytes" << "  time range (s)\n";
+  std::cout << std::left << std::setw(static_cast<int>(w)) << "topic"
+            << "  " << std::setw(34) << "type" << std::right << std::setw(10) << "messages" << std::setw(12)
+            << "bytes"
+            << "  time range (s)\n";
   for (const auto& [topic, ti] : topics) {
     std::cout << std::left << std::setw(static_cast<int>(w)) << topic << "  " << std::setw(34) << ti.type
               << std::right << std::setw(10) << ti.count << std::setw(12) << ti.bytes << "  ";
@@ -138,8 +145,8 @@ int info_command(const RecordingCommandOptions& o) {
   }
   std::cout << "total: " << r.messages << " messages" << std::endl;
   if (r.statistics && r.statistics->message_count != r.messages) {
-    std::cerr << "constellation: the summary counts " << r.statistics->message_count << " messages, the file holds "
-              << r.messages << std::endl;
+    std::cerr << "constellation: the summary counts " << r.statistics->message_count
+              << " messages, the file holds " << r.messages << std::endl;
     return 1;
   }
   return 0;
@@ -156,7 +163,8 @@ int export_command(const RecordingCommandOptions& o) {
   }
   if (!(res.report.has_footer && res.report.has_summary)) {
     std::cerr << "constellation: the recording is incomplete ("
-              << (res.report.truncated ? res.report.truncation_detail : "no summary") << "); exported what it holds\n";
+              << (res.report.truncated ? res.report.truncation_detail : "no summary")
+              << "); exported what it holds\n";
   }
   for (const auto& t : topics) {
     if (!res.file_of_topic.count(t)) {
@@ -172,18 +180,20 @@ int digest_command(const RecordingCommandOptions& o) {
   RecordingDigest digest;
   std::set<std::string> excluded, undecoded;
   std::map<const IdlStruct*, std::set<std::string>> excluded_fields;
-  const McapReadReport r = file.for_each([&](const ChannelType& t, const McapMessageView&, const DecodedMessage* d) {
-    if (t.channel == nullptr) return;
-    if (d == nullptr) {
-      undecoded.insert(t.channel->topic);
-    } else if (t.digest_excluded) {
-      excluded.insert(t.channel->topic);
-    } else {
-      auto it = excluded_fields.find(t.type);
-      if (it == excluded_fields.end()) it = excluded_fields.emplace(t.type, digest_excluded_fields(*t.type)).first;
-      digest.add(t.channel->topic, without_fields(*d, it->second));
-    }
-  });
+  const McapReadReport r =
+      file.for_each([&](const ChannelType& t, const McapMessageView&, const DecodedMessage* d) {
+        if (t.channel == nullptr) return;
+        if (d == nullptr) {
+          undecoded.insert(t.channel->topic);
+        } else if (t.digest_excluded) {
+          excluded.insert(t.channel->topic);
+        } else {
+          auto it = excluded_fields.find(t.type);
+          if (it == excluded_fields.end())
+            it = excluded_fields.emplace(t.type, digest_excluded_fields(*t.type)).first;
+          digest.add(t.channel->topic, without_fields(*d, it->second));
+        }
+      });
   std::cout << "digest over " << digest.message_count() << " of " << r.messages << " messages";
   if (!excluded.empty()) {
     std::cout << " (not reproducible, left out:";
@@ -191,7 +201,8 @@ int digest_command(const RecordingCommandOptions& o) {
     std::cout << ")";
   }
   std::cout << "\n";
-  for (const auto& u : undecoded) std::cerr << "constellation: " << u << " has no decodable schema; left out\n";
+  for (const auto& u : undecoded)
+    std::cerr << "constellation: " << u << " has no decodable schema; left out\n";
   if (!(r.has_footer && r.has_summary)) {
     std::cerr << "constellation: the recording is incomplete ("
               << (r.truncated ? r.truncation_detail : "no summary") << ")\n";

@@ -9,15 +9,15 @@ namespace cs {
 
 struct RecordingCommandOptions {
   std::string file;
-  std::string csv_dir;                // export
-  std::vector<std::string> topics;    // export, replay: only these (default all)
-  std::string out_dir;                // plot
-  double rate = 1.0;                  // replay: simulated seconds per wall second (0 = as fast as possible)
-  bool stepwise = false;              // replay: one step at a time, each acknowledged before the next
-  int domain_id = 0;                  // replay
-  std::string transport = "shm";      // replay
-  std::string run_id;                 // replay: partition "cs.<run_id>" (default: the recorded run's)
-  int wait_readers_s = 0;             // replay: wait up to this long for a reader before publishing
+  std::string csv_dir;              // export
+  std::vector<std::string> topics;  // export, replay: only these (default all)
+  std::string out_dir;              // plot
+  double rate = 1.0;                // replay: simulated seconds per wall second (0 = as fast as possible)
+  bool stepwise = false;            // replay: one step at a time, each acknowledged before the next
+  int domain_id = 0;                // replay
+  std::string transport = "shm";    // replay
+  std::string run_id;               // replay: partition "cs.<run_id>" (default: the recorded run's)
+  int wait_readers_s = 0;           // replay: wait up to this long for a reader before publishing
 };
 
 void add_recording_commands(CLI::App& app, RecordingCommandOptions& o);

@@ -49,15 +49,18 @@ int replay_command(const RecordingCommandOptions& o) {
   recording::RecordingFile file(o.file);
   // First pass: channels and the run's metadata (the messages come in the second).
   file.for_each([](const recording::ChannelType&, const recording::McapMessageView&,
-                   const recording::DecodedMessage*) {}, {"(channels only)"}, false);
+                   const recording::DecodedMessage*) {},
+                {"(channels only)"}, false);
   const auto run = file.metadata("run");
-  const std::string run_id = !o.run_id.empty() ? o.run_id : (run.count("run_id") ? run.at("run_id") : "replay");
+  const std::string run_id =
+      !o.run_id.empty() ? o.run_id : (run.count("run_id") ? run.at("run_id") : "replay");
   const double step_s = run.count("step_s") ? std::stod(run.at("step_s")) : 1.0;
 
   dds::ParticipantOptions po;
   po.domain_id = o.domain_id;
-  po.transport = o.transport == "udp" ? Transport::kUdp
-                 : o.transport == "udp-localhost" ? Transport::kUdpLocalhost : Transport::kShm;
+  po.transport = o.transport == "udp"             ? Transport::kUdp
+                 : o.transport == "udp-localhost" ? Transport::kUdpLocalhost
+                                                  : Transport::kShm;
   po.name = "replay@" + run_id;
   dds::RunParticipant participant(po, run_id);
   const std::set<std::string> only(o.topics.begin(), o.topics.end());
@@ -66,8 +69,9 @@ int replay_command(const RecordingCommandOptions& o) {
     if (!only.empty() && !only.count(ch.topic)) continue;
     auto type = ch.metadata.find("dds.type_name");
     const auto schema = file.reader().schemas().find(ch.schema_id);
-    const std::string type_name = type != ch.metadata.end() ? type->second
-                                  : schema != file.reader().schemas().end() ? schema->second.name : "";
+    const std::string type_name = type != ch.metadata.end()                 ? type->second
+                                  : schema != file.reader().schemas().end() ? schema->second.name
+                                                                            : "";
     if (type_name.empty()) {
       std::cerr << "constellation: " << ch.topic << " has no type name; not replayed" << std::endl;
       continue;
@@ -76,7 +80,8 @@ int replay_command(const RecordingCommandOptions& o) {
     const bool keyed = kind != ch.metadata.end() && kind->second == "with_key";
     fdds::TypeSupport ts(new dds::RawPayloadType(type_name, keyed));
     ts.register_type(participant.participant());
-    fdds::Topic* topic = participant.participant()->create_topic(ch.topic, type_name, fdds::TOPIC_QOS_DEFAULT);
+    fdds::Topic* topic =
+        participant.participant()->create_topic(ch.topic, type_name, fdds::TOPIC_QOS_DEFAULT);
     if (topic == nullptr) throw std::runtime_error("cannot create topic " + ch.topic);
     channels[id] = ReplayChannel{participant.writer(topic, replay_writer_qos()), keyed, 0};
   }
@@ -88,9 +93,11 @@ int replay_command(const RecordingCommandOptions& o) {
       return 1;
     }
   }
-  std::cout << "replay: " << channels.size() << " topics of run " << run_id << " onto DDS domain " << o.domain_id
-            << " (partition " << dds::run_partition(run_id) << "), "
-            << (o.stepwise ? std::string("stepwise") : o.rate > 0 ? "at " + std::to_string(o.rate) + "x" : "as fast as possible")
+  std::cout << "replay: " << channels.size() << " topics of run " << run_id << " onto DDS domain "
+            << o.domain_id << " (partition " << dds::run_partition(run_id) << "), "
+            << (o.stepwise   ? std::string("stepwise")
+                : o.rate > 0 ? "at " + std::to_string(o.rate) + "x"
+                             : "as fast as possible")
             << std::endl;
   if (o.wait_readers_s > 0) {
     const auto deadline = Clock::now() + std::chrono::seconds(o.wait_readers_s);
@@ -103,7 +110,9 @@ int replay_command(const RecordingCommandOptions& o) {
       }
       if (!matched) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    if (!matched) std::cerr << "constellation: no reader after " << o.wait_readers_s << " s; replaying anyway" << std::endl;
+    if (!matched)
+      std::cerr << "constellation: no reader after " << o.wait_readers_s << " s; replaying anyway"
+                << std::endl;
   }
 
   const auto start = Clock::now();
@@ -114,7 +123,8 @@ int replay_command(const RecordingCommandOptions& o) {
     for (auto& [id, c] : channels) c.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(30, 0));
   };
   file.for_each(
-      [&](const recording::ChannelType&, const recording::McapMessageView& m, const recording::DecodedMessage* d) {
+      [&](const recording::ChannelType&, const recording::McapMessageView& m,
+          const recording::DecodedMessage* d) {
         auto it = channels.find(m.channel_id);
         if (it == channels.end()) return;
         if (!have_first) {
@@ -142,8 +152,9 @@ int replay_command(const RecordingCommandOptions& o) {
   ack_all();
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   const double sim = static_cast<double>(current_ns - first_ns) * 1e-9;
-  std::cout << "replay: " << sent << " messages, " << std::fixed << std::setprecision(1) << sim << " s simulated ("
-            << std::llround(sim / step_s) << " steps) in " << wall << " s wall" << std::endl;
+  std::cout << "replay: " << sent << " messages, " << std::fixed << std::setprecision(1) << sim
+            << " s simulated (" << std::llround(sim / step_s) << " steps) in " << wall << " s wall"
+            << std::endl;
   return 0;
 }
 

@@ -25,10 +25,10 @@
 #include "dds/qos_profiles.h"
 #include "dds/run_participant.h"
 #include "dds/topic_names.h"
-#include "recording/mcap_reader.h"
-#include "recording_commands.h"
 #include "process/child_process.h"
 #include "process/shutdown_signal.h"
+#include "recording/mcap_reader.h"
+#include "recording_commands.h"
 #include "scenario/scenario_loader.h"
 
 namespace cs {
@@ -113,9 +113,8 @@ class Reaper {
 nlohmann::json describe_recording(const std::string& path) {
   recording::McapReader reader(path);
   std::map<std::string, std::uint64_t> counts;
-  const recording::McapReadReport r = reader.read([&](const recording::McapMessageView& m) {
-    ++counts[reader.channels().at(m.channel_id).topic];
-  });
+  const recording::McapReadReport r = reader.read(
+      [&](const recording::McapMessageView& m) { ++counts[reader.channels().at(m.channel_id).topic]; });
   for (const auto& [id, ch] : reader.channels()) counts.emplace(ch.topic, 0);
   nlohmann::json j;
   j["file"] = path;
@@ -338,8 +337,9 @@ class Launcher {
       try {
         const nlohmann::json rec = describe_recording(recording_path());
         std::cerr << "constellation: the recording holds " << rec["messages"].get<std::uint64_t>()
-                  << " messages up to the failure" << (rec["complete"].get<bool>() ? "" : " (file not closed)")
-                  << ": " << recording_path() << std::endl;
+                  << " messages up to the failure"
+                  << (rec["complete"].get<bool>() ? "" : " (file not closed)") << ": " << recording_path()
+                  << std::endl;
         add_to_summary("recording", rec);
       } catch (const std::exception& e) {
         std::cerr << "constellation: the recording does not read: " << e.what() << std::endl;
@@ -478,7 +478,8 @@ void add_run_command(CLI::App& app, RunCommandOptions& o) {
   cmd->add_option("--start-order", o.start_order, "process start order (determinism tests)")
       ->check(CLI::IsMember({"supervisor-first", "satellites-first"}));
   cmd->add_flag("--quiet", o.quiet, "no progress line");
-  cmd->add_flag("--plot", o.plot, "after the run, write the report of its recording to <out>/report/index.html");
+  cmd->add_flag("--plot", o.plot,
+                "after the run, write the report of its recording to <out>/report/index.html");
 }
 
 int run_command(const RunCommandOptions& o) {

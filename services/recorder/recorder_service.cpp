@@ -1,13 +1,13 @@
 // Recorder: readiness (every writer of the run matched), progress confirmation, end of recording.
 #include "recorder_service.h"
 
+#include <unistd.h>
 #include <chrono>
 #include <ctime>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
-#include <unistd.h>
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 
@@ -85,8 +85,7 @@ class RecorderService {
         [this](int ch, const std::vector<std::uint8_t>& b) {
           if (sink_->add_sample(ch, b)) node_.trigger_wake();  // confirm progress at once (back-pressure)
         },
-        [this](int ch, int count) { sink_->add_loss(ch, count); },
-        &node_.wake());
+        [this](int ch, int count) { sink_->add_loss(ch, count); }, &node_.wake());
 
     waitset_.attach_condition(node_.wake());
     auto& sc_cond = status_reader_->get_statuscondition();
@@ -109,8 +108,9 @@ class RecorderService {
     for (;;) {
       dds::wait_on(waitset_, std::chrono::milliseconds(ready ? 250 : 100));
       node_.clear_wake();
-      if (shutdown_requested()) return finish("stopped by signal " + std::to_string(shutdown_signal_number()),
-                                             128 + shutdown_signal_number());
+      if (shutdown_requested())
+        return finish("stopped by signal " + std::to_string(shutdown_signal_number()),
+                      128 + shutdown_signal_number());
       tap_->create_pending_readers();
       drain_status();
       if (!node_.drain_run_control()) return fail("run control: " + node_.grants().error());
@@ -209,6 +209,8 @@ class RecorderService {
       if (!any) return;
       dds::wait_on(waitset_, std::chrono::milliseconds(100));
       node_.clear_wake();
+      drain_status();  // take what triggered the conditions, or the wait returns at once
+      node_.drain_run_control();
       tap_->create_pending_readers();
       if (shutdown_requested()) return;
     }
@@ -219,14 +221,16 @@ class RecorderService {
                                            {"wall_clock_end_utc", utc_now_iso()},
                                            {"messages", std::to_string(sink_->message_count())}};
     for (const auto& [topic, n] : sink_->tolerated_losses()) {
-      end["superseded_before_delivery." + topic] = std::to_string(n);  // keep-last state: only the latest matters
+      end["superseded_before_delivery." + topic] =
+          std::to_string(n);  // keep-last state: only the latest matters
     }
     sink_->add_metadata("run_end", end);
     sink_->close();
     const std::uint64_t held = sink_->held_state_step();
     std::cout << "recorder: " << outcome << "; " << sink_->message_count() << " messages in "
               << opts_.out_file << std::endl;
-    for (const auto& [topic, n] : sink_->counts_by_topic()) std::cout << "recorder:   " << topic << ": " << n << std::endl;
+    for (const auto& [topic, n] : sink_->counts_by_topic())
+      std::cout << "recorder:   " << topic << ": " << n << std::endl;
     publish_progress(code == 0 ? constellation::PROC_FINISHED : constellation::PROC_FAILED, held,
                      code == 0 ? opts_.out_file : outcome);
     return code;

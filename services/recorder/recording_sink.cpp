@@ -42,8 +42,8 @@ int RecordingSink::add_topic(const TappedTopic& t) {
   return static_cast<int>(channels_.size() - 1);
 }
 
-std::uint64_t RecordingSink::inspect(Channel& c, const std::vector<std::uint8_t>& bytes, std::string* instance,
-                                     std::uint64_t* step) {
+std::uint64_t RecordingSink::inspect(Channel& c, const std::vector<std::uint8_t>& bytes,
+                                     std::string* instance, std::uint64_t* step) {
   if (c.type == nullptr) return latest_time_ns_;
   const recording::DecodedMessage m = recording::decode_cdr(*c.type, bytes.data(), bytes.size());
   std::uint64_t t_ns = latest_time_ns_;
@@ -120,7 +120,8 @@ void RecordingSink::add_loss(int channel, int count) {
   Channel& c = channels_.at(static_cast<std::size_t>(channel));
   c.lost += static_cast<std::uint64_t>(std::max(count, 0));
   if (c.must_be_complete && error_.empty()) {
-    error_ = std::to_string(count) + " sample(s) of " + c.topic + " lost (the recorder fell behind its writers)";
+    error_ =
+        std::to_string(count) + " sample(s) of " + c.topic + " lost (the recorder fell behind its writers)";
   }
 }
 

@@ -1,9 +1,10 @@
 // Where the recorder's samples go: one MCAP file (ARCHITECTURE.md "Recording"). One schema per type (the
-// type's IDL text, "omgidl"), one channel per topic ("cdr", the writer's QoS as metadata), log and publish time
-// = simulated time from the scenario epoch (read from the sample's own t_s or step field through its IDL),
-// chunks closed by size or age so that a crash loses at most the open chunk. It also tracks the last step of
-// every instance of every reproducible keyed stream (satellite states, environment samples, later telemetry)
-// and checks that none skips a step; the lowest of them is what the recorder confirms to the supervisor.
+// type's IDL text, "omgidl"), one channel per topic ("cdr", the writer's QoS as metadata), log and publish
+// time = simulated time from the scenario epoch (read from the sample's own t_s or step field through its
+// IDL), chunks closed by size or age so that a crash loses at most the open chunk. It also tracks the last
+// step of every instance of every reproducible keyed stream (satellite states, environment samples, later
+// telemetry) and checks that none skips a step; the lowest of them is what the recorder confirms to the
+// supervisor.
 #pragma once
 #include <chrono>
 #include <cstdint>
@@ -25,8 +26,8 @@ struct RecordingSinkOptions {
   recording::McapWriterOptions mcap;
   double step_s = 1;
   double chunk_max_wall_s = 1.0;
-  std::vector<std::string> satellites;  // whose state steps are tracked
-  std::string state_topic;              // the topic of satellite states
+  std::vector<std::string> satellites;    // whose state steps are tracked
+  std::string state_topic;                // the topic of satellite states
   std::uint64_t notify_every_steps = 50;  // add_sample says so each time the held step advanced this much
 };
 
@@ -34,7 +35,7 @@ class RecordingSink {
  public:
   explicit RecordingSink(RecordingSinkOptions o);
 
-  int add_topic(const TappedTopic& t);                              // returns the channel id
+  int add_topic(const TappedTopic& t);  // returns the channel id
   // Any thread. True when the held state step advanced by notify_every_steps (or reached the end) with it.
   bool add_sample(int channel, const std::vector<std::uint8_t>& bytes);
   // Samples the middleware says are gone: an error on reproducible topics (a hole in the recording); on
@@ -42,7 +43,7 @@ class RecordingSink {
   void add_loss(int channel, int count);
   std::map<std::string, std::uint64_t> tolerated_losses() const;
   void add_metadata(const std::string& name, const std::map<std::string, std::string>& entries);
-  void flush_if_older_than_limit();                                  // closes a chunk older than the limit
+  void flush_if_older_than_limit();  // closes a chunk older than the limit
   void close();
 
   // The step up to which the recording is complete: the lowest last state step over every satellite, and
@@ -77,7 +78,7 @@ class RecordingSink {
   std::map<std::string, std::uint16_t> schema_of_type_;
   std::vector<std::unique_ptr<recording::IdlSchema>> schemas_;
   std::vector<Channel> channels_;
-  std::map<std::string, std::int64_t> last_state_step_;  // satellite -> last state step (-1 none)
+  std::map<std::string, std::int64_t> last_state_step_;   // satellite -> last state step (-1 none)
   std::map<std::string, std::int64_t> last_stream_step_;  // "topic [key]" -> last step of other streams
   std::uint64_t latest_time_ns_ = 0;
   std::int64_t notified_step_ = -1;

@@ -2,10 +2,10 @@
 // hash so that the pass-through type never computes a key).
 #include "run_tap.h"
 
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/rtps/common/InstanceHandle.h>
 
 #include "dds/service_node.h"
 #include "dds/topic_names.h"
@@ -24,10 +24,14 @@ std::string reliability_name(const eprosima::fastrtps::ReliabilityQosPolicy& r) 
 
 std::string durability_name(const eprosima::fastrtps::DurabilityQosPolicy& d) {
   switch (d.kind) {
-    case fdds::VOLATILE_DURABILITY_QOS: return "volatile";
-    case fdds::TRANSIENT_LOCAL_DURABILITY_QOS: return "transient_local";
-    case fdds::TRANSIENT_DURABILITY_QOS: return "transient";
-    case fdds::PERSISTENT_DURABILITY_QOS: return "persistent";
+    case fdds::VOLATILE_DURABILITY_QOS:
+      return "volatile";
+    case fdds::TRANSIENT_LOCAL_DURABILITY_QOS:
+      return "transient_local";
+    case fdds::TRANSIENT_DURABILITY_QOS:
+      return "transient";
+    case fdds::PERSISTENT_DURABILITY_QOS:
+      return "persistent";
   }
   return "?";
 }
@@ -54,7 +58,8 @@ fdds::DataReaderQos tap_reader_qos() {
 // One reader per topic: takes each sample in the listener and hands its bytes to the sink.
 class RunTap::TopicReader : public fdds::DataReaderListener {
  public:
-  TopicReader(RunTap& tap, std::string topic, int channel) : tap_(tap), topic_(std::move(topic)), channel_(channel) {}
+  TopicReader(RunTap& tap, std::string topic, int channel)
+      : tap_(tap), topic_(std::move(topic)), channel_(channel) {}
   void on_data_available(fdds::DataReader* r) override {
     fdds::SampleInfo info;
     while (r->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
@@ -168,7 +173,8 @@ std::uint32_t RunTap::matched_writers_of(const std::string& process) const {
   std::uint32_t n = 0;
   for (const auto& [prefix, writers] : matched_) {
     auto it = process_of_prefix_.find(prefix);
-    if (it != process_of_prefix_.end() && it->second == process) n += static_cast<std::uint32_t>(writers.size());
+    if (it != process_of_prefix_.end() && it->second == process)
+      n += static_cast<std::uint32_t>(writers.size());
   }
   return n;
 }

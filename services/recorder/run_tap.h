@@ -68,8 +68,8 @@ class RunTap : public fdds::DomainParticipantListener {
   fdds::GuardCondition* wake_;
   std::unique_ptr<dds::RunParticipant> dds_;
   mutable std::mutex mutex_;
-  std::map<std::string, TappedTopic> pending_;                            // discovered, no reader yet
-  std::set<std::string> known_topics_;                                    // pending or read
+  std::map<std::string, TappedTopic> pending_;  // discovered, no reader yet
+  std::set<std::string> known_topics_;          // pending or read
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> process_of_prefix_;
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::set<eprosima::fastrtps::rtps::GUID_t>> matched_;
   std::vector<std::unique_ptr<TopicReader>> readers_;

@@ -288,6 +288,7 @@ class SupervisorService {
       if (!any) return;
       dds::wait_on(waitset_, std::chrono::milliseconds(200));
       node_.clear_wake();
+      drain_status();  // else the status condition stays triggered and this loop spins
       if (shutdown_requested()) return;
     }
   }

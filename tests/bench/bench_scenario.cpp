@@ -38,6 +38,7 @@ std::string bench_scenario_yaml(const BenchScenarioParams& p) {
        "  transport: shm\n"
        "  realtime: 0\n"
        "  seed: 1\n";
+  y << "recording: {enabled: " << (p.recording ? "true" : "false") << "}\n";
   y << "satellites:\n";
   for (int plane = 0; plane < planes; ++plane) {
     for (int j = 0; j < per_plane; ++j) {

@@ -9,6 +9,7 @@ struct BenchScenarioParams {
   double duration_s = 5700;  // about one orbit at 500 km (T = 5668 s)
   double step_s = 1;
   int domain_id = 40;
+  bool recording = true;  // recording: {enabled: ...}; true is what `constellation run` does by default
 };
 
 // Number of orbit planes used for n satellites: the largest divisor of n not above sqrt(n).

@@ -1,6 +1,6 @@
 // constellation_bench: speed, start-up, step times, memory and CPU of `constellation run`, against targets.
-// It compares each run with a single-process propagation of the same models and with a Fast DDS round trip
-// measured in the same invocation (docs/benchmark.md).
+// It compares each run with a single-process propagation of the same models, with a Fast DDS round trip and
+// with the same run without the recorder, all measured in the same invocation (docs/benchmark.md).
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -60,14 +60,24 @@ struct Options {
   bool pong = false;
   int rtt_domain = 0;
   bool no_step_probe = false;
+  bool no_recording_comparison = false;
   bool probe = false;
   ProbeOptions probe_opts;
 };
 
-struct SizeResult {
-  int n = 0;
+// The `recording` block of summary.json (docs/recording.md), read back from the MCAP file by the launcher.
+struct RecordingFigures {
+  bool present = false;  // summary.json has the block
+  std::string file;
+  std::uint64_t bytes = 0, messages = 0, chunks = 0;
+  std::map<std::string, std::uint64_t> messages_per_topic;
+  bool complete = false;
+};
+
+// One `constellation run`, as measured by run_distributed.
+struct DistributedRun {
   int domain = 0;
-  bool extra = false;  // run only for the round-trip comparison (N = 2 not asked for)
+  bool recording = true;  // the scenario starts a recorder
   bool ok = false;
   std::string error;           // the run failed (no figures)
   std::string shutdown_error;  // every step completed, but the launcher reported a failure afterwards
@@ -85,13 +95,31 @@ struct SizeResult {
   StepTimes probe;
   double step_mean_us = 0, probe_mean_us = 0, step_p50_us = 0, step_p99_us = 0, step_max_us = 0,
          arrival_p99_us = 0;
+  // CPU per role sampled up to the last step (start-up + stepping after the launch; shutdown excluded).
+  std::map<std::string, double> cpu_to_last_step;
+  double cpu_to_last_step_all = 0;  // sum over the roles
+  RecordingFigures rec;
+  std::string recording_error;  // recording enabled, but summary.json has no complete recording (an error)
+};
+
+// One N: the distributed run as a user gets it (with the recorder), the single process, and the same
+// distributed run without the recorder (the baseline of the recording's cost).
+struct SizeResult : DistributedRun {
+  int n = 0;
+  bool extra = false;  // run only for the round-trip comparison (N = 2 not asked for)
   // Single process.
   double single_wall_s = 0, single_speed = 0, single_step_us = 0;
   std::string single_digest;
   long single_rhs = 0;
   bool digest_match = false;
   double overhead = 0;
+  // Without the recorder (absent with --no-recording-comparison).
+  std::optional<DistributedRun> norec;
+  bool norec_digest_match = false;
+  double recording_overhead = 0;  // speed without the recorder / speed with it
 };
+
+int process_count(int n, bool recording) { return n + 2 + (recording ? 1 : 0); }
 
 double mb(long kib) { return static_cast<double>(kib) * 1024.0 / 1e6; }
 
@@ -147,7 +175,7 @@ void warn_stale_discovery_port(int domain) {
 // Starts `constellation run` held at a pipe until the probe and the monitor are in place, measures it, and
 // reads its summary. The launcher's run id begins with its pid in hex, hence the probe's partition "cs.<hex
 // pid>-*".
-void run_distributed(const Options& o, const std::string& yaml_path, const Scenario& sc, SizeResult& r) {
+void run_distributed(const Options& o, const std::string& yaml_path, const Scenario& sc, DistributedRun& r) {
   const std::string exe = o.bin_dir + "/constellation";
   std::vector<std::string> args{exe,
                                 "run",
@@ -261,6 +289,8 @@ void run_distributed(const Options& o, const std::string& yaml_path, const Scena
   r.digest = j.at("state_digest").get<std::string>();
   r.rhs = j.value("rhs_evaluations", 0L);
   r.step_mean_us = r.steps > 0 ? 1e6 * r.wall_s / static_cast<double>(r.steps) : 0;
+  r.cpu_to_last_step = monitor.cpu_by_role_at(r.startup_s + r.wall_s);
+  for (const auto& [name, cpu] : r.cpu_to_last_step) r.cpu_to_last_step_all += cpu;
   if (!r.probe.ok) std::cout << " (" << r.probe.error << "; no step percentiles)" << std::flush;
   if (!r.probe.source_dt_s.empty()) {
     std::vector<double> us;
@@ -272,6 +302,25 @@ void run_distributed(const Options& o, const std::string& yaml_path, const Scena
     std::vector<double> arr;
     for (double d : r.probe.arrival_dt_s) arr.push_back(1e6 * d);
     r.arrival_p99_us = percentile(arr, 99);
+  }
+  if (j.contains("recording")) {
+    const json& rj = j.at("recording");
+    r.rec.present = true;
+    r.rec.file = rj.value("file", "");
+    r.rec.bytes = rj.value("bytes", std::uint64_t{0});
+    r.rec.messages = rj.value("messages", std::uint64_t{0});
+    r.rec.chunks = rj.value("chunks", std::uint64_t{0});
+    r.rec.complete = rj.value("complete", false);
+    if (rj.contains("messages_per_topic")) {
+      r.rec.messages_per_topic = rj.at("messages_per_topic").get<std::map<std::string, std::uint64_t>>();
+    }
+  }
+  if (r.recording && !r.rec.present) {
+    r.recording_error = "the scenario records, but summary.json has no recording block";
+  } else if (r.recording && !r.rec.complete) {
+    r.recording_error = "the recording " + r.rec.file + " is incomplete (no summary/footer, or truncated)";
+  } else if (!r.recording && r.rec.present) {
+    r.recording_error = "recording disabled, but summary.json has a recording block";
   }
   r.ok = true;
 }
@@ -286,7 +335,7 @@ void run_single(const Scenario& sc, SizeResult& r) {
   r.single_step_us = 1e6 * r.single_wall_s / static_cast<double>(sc.steps());
 }
 
-const RoleSummary& role(const SizeResult& r, const std::string& name) {
+const RoleSummary& role(const DistributedRun& r, const std::string& name) {
   static const RoleSummary none;
   auto it = r.roles.find(name);
   return it == r.roles.end() ? none : it->second;
@@ -318,8 +367,16 @@ int bench_main(const Options& o) {
   }
   const bool n2_extra = std::find(sizes.begin(), sizes.end(), 2) == sizes.end();
   if (n2_extra) sizes.insert(std::upper_bound(sizes.begin(), sizes.end(), 2), 2);
-  if (o.domain_base + static_cast<int>(sizes.size()) > 232)
-    throw std::runtime_error("--domain-base too high");
+  // Domains: one per size (with the recorder), then the round trip, then one per size without the recorder.
+  const int sizes_count = static_cast<int>(sizes.size());
+  const int last_domain = o.domain_base + sizes_count + (o.no_recording_comparison ? 0 : sizes_count);
+  if (last_domain > 232)
+    throw std::runtime_error("--domain-base too high (the last domain would be " +
+                             std::to_string(last_domain) + ", above 232)");
+  for (const char* exe : {"constellation", "satellite", "environment", "supervisor", "recorder"}) {
+    if (!fs::exists(fs::path(o.bin_dir) / exe))
+      throw std::runtime_error("no " + std::string(exe) + " in --bin-dir " + o.bin_dir);
+  }
 
   const std::string work = make_work_dir(o);
   const unsigned cores = std::thread::hardware_concurrency();
@@ -339,7 +396,8 @@ int bench_main(const Options& o) {
   std::cout << " median " << fmt(rtt.median_us, 1) << " us, p99 " << fmt(rtt.p99_us, 1) << " us, max "
             << fmt(rtt.max_us, 0) << " us, " << rtt.timeouts << " timeouts\n";
 
-  // 2. Each size: the distributed run, then the same scenario in this process.
+  // 2. Each size: the distributed run with the recorder, the same scenario in this process, then the
+  // distributed run without the recorder.
   std::vector<SizeResult> results;
   bool failed = false;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
@@ -348,20 +406,26 @@ int bench_main(const Options& o) {
     r.domain = o.domain_base + static_cast<int>(i);
     r.extra = n2_extra && r.n == 2;
     r.run_dir = work + "/run-" + std::to_string(r.n);
-    BenchScenarioParams p;
-    p.satellites = r.n;
-    p.duration_s = o.duration_s;
-    p.domain_id = r.domain;
-    const std::string yaml_path = work + "/bench-" + std::to_string(r.n) + ".yaml";
-    const std::string yaml = bench_scenario_yaml(p);
-    std::ofstream(yaml_path) << yaml;
-    ScenarioOverrides ov;
-    ov.duration_s = o.duration_s;
-    ov.domain_id = r.domain;
-    const Scenario sc = load_scenario_text(yaml, yaml_path, ov);
-    std::cout << "N = " << std::setw(2) << r.n << ": " << r.n + 2 << " processes, " << plane_count(r.n)
-              << (plane_count(r.n) == 1 ? " plane" : " planes") << ", domain " << r.domain << " ..."
-              << std::flush;
+    // Writes bench-N[-norec].yaml and loads it as the launcher will.
+    auto scenario = [&](bool recording, int domain, std::string& yaml_path) {
+      BenchScenarioParams p;
+      p.satellites = r.n;
+      p.duration_s = o.duration_s;
+      p.domain_id = domain;
+      p.recording = recording;
+      yaml_path = work + "/bench-" + std::to_string(r.n) + (recording ? "" : "-norec") + ".yaml";
+      const std::string yaml = bench_scenario_yaml(p);
+      std::ofstream(yaml_path) << yaml;
+      ScenarioOverrides ov;
+      ov.duration_s = o.duration_s;
+      ov.domain_id = domain;
+      return load_scenario_text(yaml, yaml_path, ov);
+    };
+    std::string yaml_path;
+    const Scenario sc = scenario(true, r.domain, yaml_path);
+    std::cout << "N = " << std::setw(2) << r.n << ": " << process_count(r.n, true) << " processes, "
+              << plane_count(r.n) << (plane_count(r.n) == 1 ? " plane" : " planes") << ", domain " << r.domain
+              << " ..." << std::flush;
     warn_stale_discovery_port(r.domain);
     run_distributed(o, yaml_path, sc, r);
     if (!r.ok) {
@@ -377,6 +441,10 @@ int bench_main(const Options& o) {
                 << r.shutdown_error << "\n ";
       failed = true;
     }
+    if (!r.recording_error.empty()) {
+      std::cout << "\n  ERROR: " << r.recording_error << "\n ";
+      failed = true;
+    }
     run_single(sc, r);
     r.digest_match = !r.digest.empty() && r.digest == r.single_digest;
     r.overhead = r.wall_s / r.single_wall_s;
@@ -385,6 +453,42 @@ int bench_main(const Options& o) {
     if (!r.digest_match) {
       std::cout << "  distributed " << r.digest << "\n  single      " << r.single_digest << "\n";
       failed = true;
+    }
+    if (!o.no_recording_comparison) {
+      DistributedRun& b = r.norec.emplace();
+      b.recording = false;
+      b.domain = o.domain_base + sizes_count + 1 + static_cast<int>(i);
+      b.run_dir = r.run_dir + "-norec";
+      std::string norec_yaml;
+      const Scenario sc_norec = scenario(false, b.domain, norec_yaml);
+      std::cout << "        without recorder: " << process_count(r.n, false) << " processes, domain "
+                << b.domain << " ..." << std::flush;
+      warn_stale_discovery_port(b.domain);
+      run_distributed(o, norec_yaml, sc_norec, b);
+      if (!b.ok) {
+        std::cout << " FAILED\n" << b.error << "\n";
+        failed = true;
+      } else {
+        r.norec_digest_match = !b.digest.empty() && b.digest == r.single_digest;
+        r.recording_overhead = b.speed / r.speed;
+        std::cout << " distributed " << fmt(b.wall_s, 2) << " s (+" << fmt(b.startup_s, 2)
+                  << " s start-up), digest " << (r.norec_digest_match ? "MATCH" : "MISMATCH") << "\n";
+        if (!b.shutdown_error.empty()) {
+          std::cout << "  ERROR: every step completed (summary.json complete), but the run failed at its "
+                       "end:\n"
+                    << b.shutdown_error << "\n";
+          failed = true;
+        }
+        if (!b.recording_error.empty()) {
+          std::cout << "  ERROR: " << b.recording_error << "\n";
+          failed = true;
+        }
+        if (!r.norec_digest_match) {
+          std::cout << "  without recorder " << b.digest << "\n  single           " << r.single_digest
+                    << "\n";
+          failed = true;
+        }
+      }
     }
     results.push_back(r);
   }
@@ -395,7 +499,7 @@ int bench_main(const Options& o) {
                "step p99 us"
                "  step max us  single step us  digest\n";
   for (const auto& r : results) {
-    std::cout << std::setw(6) << r.n << std::setw(7) << r.n + 2;
+    std::cout << std::setw(6) << r.n << std::setw(7) << process_count(r.n, r.recording);
     if (!r.ok) {
       std::cout << "   FAILED\n";
       continue;
@@ -453,6 +557,69 @@ int bench_main(const Options& o) {
     if (r.ok && r.probe.ok && r.probe.complete_steps < r.steps + 1) {
       std::cout << "note: N = " << r.n << ": the probe saw " << r.probe.complete_steps << " of "
                 << r.steps + 1 << " steps complete (matched " << r.probe.matched_writers << " writers)\n";
+    }
+  }
+
+  // Recording: the default run (with the recorder) against the same scenario without it.
+  std::cout
+      << "\nRecording (with = the runs above, as `constellation run` does by default; without = the same "
+         "scenario with\nrecording: {enabled: false}"
+      << (o.no_recording_comparison ? ", not run: --no-recording-comparison" : "") << ")\n";
+  std::cout
+      << "     N   sim s/wall s with  without  overhead  start-up s with/w-o  bytes/sat-step    messages"
+         "   recorder CPU s (of total)   to last step (of all)   extra CPU s total/to last   recorder "
+         "peak MB  complete\n";
+  auto pct = [](double part, double whole) {
+    return whole > 0 ? " (" + fmt(100 * part / whole, 1) + " %)" : std::string(" (-)");
+  };
+  for (const auto& r : results) {
+    std::cout << std::setw(6) << r.n;
+    if (!r.ok) {
+      std::cout << "   FAILED\n";
+      continue;
+    }
+    const bool base = r.norec && r.norec->ok;
+    const auto& rec = role(r, "recorder");
+    const bool seen = rec.processes > 0;
+    const auto at = r.cpu_to_last_step.find("recorder");
+    const double rec_to_last = at == r.cpu_to_last_step.end() ? 0 : at->second;
+    const double sat_steps =
+        static_cast<double>(r.n) * static_cast<double>(std::max<std::uint64_t>(r.steps, 1));
+    const std::string without = base ? fmt(r.norec->speed, 0) : r.norec ? "FAILED" : "-";
+    std::cout << std::setw(19) << fmt(r.speed, 0) << std::setw(9) << without << std::setw(10)
+              << (base ? fmt(r.recording_overhead, 2) + "x" : "-") << std::setw(21)
+              << (fmt(r.startup_s, 2) + " / " + (base ? fmt(r.norec->startup_s, 2) : "-")) << std::setw(16)
+              << (r.rec.present ? fmt(static_cast<double>(r.rec.bytes) / sat_steps, 1) : "-") << std::setw(12)
+              << (r.rec.present ? std::to_string(r.rec.messages) : "-") << std::setw(26)
+              << (seen ? fmt(rec.cpu_s, 2) + pct(rec.cpu_s, r.cpu_s) : "-") << std::setw(24)
+              << (seen ? fmt(rec_to_last, 2) + pct(rec_to_last, r.cpu_to_last_step_all) : "-")
+              << std::setw(28)
+              << (base ? fmt(r.cpu_s - r.norec->cpu_s, 2) + " / " +
+                             fmt(r.cpu_to_last_step_all - r.norec->cpu_to_last_step_all, 2)
+                       : "-")
+              << std::setw(19) << (seen ? fmt(mb(rec.max_vm_hwm_kib), 1) : "-") << std::setw(10)
+              << (!r.rec.present   ? "-"
+                  : r.rec.complete ? "yes"
+                                   : "NO")
+              << "\n";
+  }
+  std::cout
+      << "Overhead: speed without / speed with the recorder (stepping only). Bytes per satellite-step: "
+         "recording.mcap / (N x steps).\nRecorder CPU: sampled from /proc (role \"recorder\"), of the "
+         "whole run (share of CPU s total, wait4) and up to\nthe last step (start-up + stepping after "
+         "the launch; share of every role's sampled CPU by then).\nExtra CPU s: CPU with the recorder "
+         "- without it, for the whole run (wait4) and up to the last step (sampled):\nthe recorder, the "
+         "writers' extra deliveries and acknowledgements and, in the total, the launcher reading\nthe "
+         "recording back for summary.json.\n";
+  for (const auto& r : results) {
+    if (!r.ok) continue;
+    const int seen = role(r, "recorder").processes;
+    if (seen != 1) {
+      std::cout << "note: N = " << r.n << ": the process monitor saw " << seen
+                << " recorder processes in the run with the recorder (expected 1)\n";
+    }
+    if (r.norec && r.norec->ok && role(*r.norec, "recorder").processes != 0) {
+      std::cout << "note: N = " << r.n << ": the process monitor saw a recorder in the run without it\n";
     }
   }
 
@@ -516,6 +683,13 @@ int bench_main(const Options& o) {
                        r ? std::optional<bool>(r->overhead <= 1.5) : std::nullopt});
   }
   {
+    const SizeResult* r = find(16);
+    const bool base = r != nullptr && r->norec && r->norec->ok;
+    targets.push_back({"recording overhead at N = 16 (without/with)",
+                       base ? fmt(r->recording_overhead, 2) + "x" : "-", "<= 1.5x",
+                       base ? std::optional<bool>(r->recording_overhead <= 1.5) : std::nullopt});
+  }
+  {
     long worst = 0;
     int at = 0;
     for (const auto& r : results) {
@@ -561,17 +735,87 @@ int bench_main(const Options& o) {
   if (!o.json_path.empty()) {
     json j;
     j["machine"] = {{"cores", cores}, {"load_average_at_start", load_average()}};
-    j["options"] = {{"sizes", o.sizes},   {"duration_s", o.duration_s},   {"step_s", 1.0},
-                    {"transport", "shm"}, {"domain_base", o.domain_base}, {"sample_hz", o.sample_hz}};
+    j["options"] = {{"sizes", o.sizes},
+                    {"duration_s", o.duration_s},
+                    {"step_s", 1.0},
+                    {"transport", "shm"},
+                    {"domain_base", o.domain_base},
+                    {"sample_hz", o.sample_hz},
+                    {"recording_comparison", !o.no_recording_comparison}};
     j["round_trip"] = {{"warmup", o.rtt_warmup},   {"measured", rtt.rtt_us.size()},
                        {"timeouts", rtt.timeouts}, {"median_us", rtt.median_us},
                        {"p99_us", rtt.p99_us},     {"max_us", rtt.max_us},
                        {"domain", rtt_domain}};
+    // The figures of one distributed run, and its processes by role.
+    auto distributed_json = [](const DistributedRun& r) -> json {
+      return {{"wall_s", r.wall_s},
+              {"startup_s", r.startup_s},
+              {"sim_seconds_per_wall_second", r.speed},
+              {"launcher_wall_s", r.launcher_wall_s},
+              {"step_mean_us", r.step_mean_us},
+              {"probe_step_mean_us", r.probe_mean_us},
+              {"step_p50_us", r.step_p50_us},
+              {"step_p99_us", r.step_p99_us},
+              {"step_max_us", r.step_max_us},
+              {"step_p99_arrival_us", r.arrival_p99_us},
+              {"probe_complete_steps", r.probe.complete_steps},
+              {"probe_samples", r.probe.samples},
+              {"probe_matched_writers", r.probe.matched_writers},
+              {"cpu_s_total", r.cpu_s},
+              {"cpu_s_sampled_to_last_step", r.cpu_to_last_step_all},
+              {"rhs_evaluations", r.rhs},
+              {"state_digest", r.digest}};
+    };
+    auto roles_json = [](const DistributedRun& r) {
+      json mem = json::object();
+      for (const auto& [name, s] : r.roles) {
+        mem[name] = {{"processes", s.processes},
+                     {"peak_vm_hwm_mb", mb(s.max_vm_hwm_kib)},
+                     {"peak_rss_anon_mb", mb(s.max_rss_anon_kib)},
+                     {"cpu_s_sampled", s.cpu_s}};
+      }
+      return mem;
+    };
+    // The recording of the run with the recorder, and its cost against the run without it.
+    auto recording_json = [](const SizeResult& r) {
+      json rj;
+      rj["enabled"] = r.recording;
+      if (r.rec.present) {
+        const double sat_steps =
+            static_cast<double>(r.n) * static_cast<double>(std::max<std::uint64_t>(r.steps, 1));
+        rj["file"] = r.rec.file;
+        rj["bytes"] = r.rec.bytes;
+        rj["bytes_per_satellite_step"] = static_cast<double>(r.rec.bytes) / sat_steps;
+        rj["messages"] = r.rec.messages;
+        rj["messages_per_satellite_step"] = static_cast<double>(r.rec.messages) / sat_steps;
+        rj["messages_per_topic"] = r.rec.messages_per_topic;
+        rj["chunks"] = r.rec.chunks;
+        rj["complete"] = r.rec.complete;
+      }
+      if (!r.recording_error.empty()) rj["error"] = r.recording_error;
+      const RoleSummary& rec = role(r, "recorder");
+      rj["recorder_processes_seen"] = rec.processes;
+      rj["recorder_cpu_s_sampled"] = rec.cpu_s;
+      rj["recorder_cpu_share_of_total"] = r.cpu_s > 0 ? rec.cpu_s / r.cpu_s : 0.0;
+      const auto at = r.cpu_to_last_step.find("recorder");
+      const double rec_to_last = at == r.cpu_to_last_step.end() ? 0 : at->second;
+      rj["recorder_cpu_s_to_last_step"] = rec_to_last;
+      rj["recorder_cpu_share_to_last_step"] =
+          r.cpu_to_last_step_all > 0 ? rec_to_last / r.cpu_to_last_step_all : 0.0;
+      rj["recorder_peak_vm_hwm_mb"] = mb(rec.max_vm_hwm_kib);
+      rj["recorder_peak_rss_anon_mb"] = mb(rec.max_rss_anon_kib);
+      if (r.norec && r.norec->ok) {
+        rj["overhead_without_over_with"] = r.recording_overhead;
+        rj["extra_cpu_s_total"] = r.cpu_s - r.norec->cpu_s;
+        rj["extra_cpu_s_to_last_step"] = r.cpu_to_last_step_all - r.norec->cpu_to_last_step_all;
+      }
+      return rj;
+    };
     json runs = json::array();
     for (const auto& r : results) {
       json x;
       x["satellites"] = r.n;
-      x["processes"] = r.n + 2;
+      x["processes"] = process_count(r.n, r.recording);
       x["domain"] = r.domain;
       x["only_for_round_trip_comparison"] = r.extra;
       x["ok"] = r.ok;
@@ -582,30 +826,8 @@ int bench_main(const Options& o) {
       }
       if (!r.shutdown_error.empty()) x["error_after_completion"] = r.shutdown_error;
       x["steps"] = r.steps;
-      x["distributed"] = {{"wall_s", r.wall_s},
-                          {"startup_s", r.startup_s},
-                          {"sim_seconds_per_wall_second", r.speed},
-                          {"launcher_wall_s", r.launcher_wall_s},
-                          {"step_mean_us", r.step_mean_us},
-                          {"probe_step_mean_us", r.probe_mean_us},
-                          {"step_p50_us", r.step_p50_us},
-                          {"step_p99_us", r.step_p99_us},
-                          {"step_max_us", r.step_max_us},
-                          {"step_p99_arrival_us", r.arrival_p99_us},
-                          {"probe_complete_steps", r.probe.complete_steps},
-                          {"probe_samples", r.probe.samples},
-                          {"probe_matched_writers", r.probe.matched_writers},
-                          {"cpu_s_total", r.cpu_s},
-                          {"rhs_evaluations", r.rhs},
-                          {"state_digest", r.digest}};
-      json mem = json::object();
-      for (const auto& [name, s] : r.roles) {
-        mem[name] = {{"processes", s.processes},
-                     {"peak_vm_hwm_mb", mb(s.max_vm_hwm_kib)},
-                     {"peak_rss_anon_mb", mb(s.max_rss_anon_kib)},
-                     {"cpu_s_sampled", s.cpu_s}};
-      }
-      x["processes_by_role"] = mem;
+      x["distributed"] = distributed_json(r);
+      x["processes_by_role"] = roles_json(r);
       x["monitor_samples"] = r.monitor_samples;
       x["single_process"] = {{"wall_s", r.single_wall_s},
                              {"sim_seconds_per_wall_second", r.single_speed},
@@ -614,6 +836,26 @@ int bench_main(const Options& o) {
                              {"state_digest", r.single_digest}};
       x["digest_match"] = r.digest_match;
       x["distribution_overhead"] = r.overhead;
+      x["recording"] = recording_json(r);
+      if (r.norec) {
+        const DistributedRun& b = *r.norec;
+        json w;
+        w["domain"] = b.domain;
+        w["processes"] = process_count(r.n, false);
+        w["ok"] = b.ok;
+        if (!b.ok) {
+          w["error"] = b.error;
+        } else {
+          if (!b.shutdown_error.empty()) w["error_after_completion"] = b.shutdown_error;
+          if (!b.recording_error.empty()) w["recording_error"] = b.recording_error;
+          w["steps"] = b.steps;
+          w["distributed"] = distributed_json(b);
+          w["processes_by_role"] = roles_json(b);
+          w["monitor_samples"] = b.monitor_samples;
+          w["digest_match"] = r.norec_digest_match;
+        }
+        x["without_recording"] = w;
+      }
       runs.push_back(x);
     }
     j["runs"] = runs;
@@ -676,8 +918,8 @@ int main(int argc, char** argv) {
   app.add_flag("--keep", o.keep, "keep the temporary work folder");
   app.add_option(
          "--bin-dir", o.bin_dir,
-         "folder of constellation, satellite, environment and supervisor (e.g. a copy, so that a rebuild "
-         "during the benchmark cannot disturb it)")
+         "folder of constellation, satellite, environment, supervisor and recorder (e.g. a copy, so that a "
+         "rebuild during the benchmark cannot disturb it)")
       ->check(CLI::ExistingDirectory)
       ->capture_default_str();
   app.add_option("--rtt-warmup", o.rtt_warmup, "round trips before the measured ones")->capture_default_str();
@@ -691,6 +933,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--no-step-probe", o.no_step_probe,
                "no DDS reader on the state stream (no step percentiles; measures the probe's own cost)");
+  app.add_flag("--no-recording-comparison", o.no_recording_comparison,
+               "skip the second distributed run per N without the recorder (the baseline of the recording's "
+               "cost)");
   app.add_flag("--pong", o.pong, "internal: the echo side of the round trip")->group("");
   app.add_option("--rtt-domain", o.rtt_domain, "internal: domain of --pong")->group("");
   app.add_flag("--probe", o.probe, "internal: the per-step timing probe of a run")->group("");

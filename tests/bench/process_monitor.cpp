@@ -4,10 +4,12 @@
 #include <dirent.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <vector>
 
@@ -144,6 +146,12 @@ void ProcessMonitor::loop() {
       std::lock_guard<std::mutex> lock(m_);
       procs_[-1] = launcher;  // the launcher itself, under a key no child can have
     }
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      std::map<std::string, double> cpu;
+      for (const auto& [pid, s] : procs_) cpu[s.name] += s.cpu_s;
+      cpu_history_.emplace_back(std::chrono::duration<double>(Clock::now() - start_).count(), std::move(cpu));
+    }
     ++ticks_;
     next += period;
     std::this_thread::sleep_until(next);
@@ -161,6 +169,14 @@ std::map<std::string, RoleSummary> ProcessMonitor::summary() const {
     r.cpu_s += s.cpu_s;
   }
   return out;
+}
+
+std::map<std::string, double> ProcessMonitor::cpu_by_role_at(double seconds) const {
+  std::lock_guard<std::mutex> lock(m_);
+  const auto it = std::upper_bound(cpu_history_.begin(), cpu_history_.end(), seconds,
+                                   [](double t, const auto& entry) { return t < entry.first; });
+  if (it == cpu_history_.begin()) return {};
+  return std::prev(it)->second;
 }
 
 }  // namespace cs::bench

@@ -1,14 +1,17 @@
 // Peak resident memory and CPU time of the processes a launcher started, sampled from /proc.
 // The children are found by parent pid; VmHWM (the kernel's peak) is kept as a maximum over the samples,
-// and the results are grouped by process name (satellite, environment, supervisor, launcher).
+// and the results are grouped by process name (satellite, environment, supervisor, recorder, launcher).
 #pragma once
 #include <sys/types.h>
 
 #include <atomic>
+#include <chrono>
 #include <map>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 namespace cs::bench {
 
@@ -37,6 +40,9 @@ class ProcessMonitor {
   void stop();
   std::map<std::string, RoleSummary> summary() const;
   long samples_taken() const { return ticks_; }
+  // CPU seconds per role as sampled at the last tick at most `seconds` after the monitor started (a process
+  // that has exited keeps its last sample). Empty before the first tick.
+  std::map<std::string, double> cpu_by_role_at(double seconds) const;
 
  private:
   void loop();
@@ -49,6 +55,8 @@ class ProcessMonitor {
   std::atomic<long> ticks_{0};
   mutable std::mutex m_;
   std::map<pid_t, ProcessSample> procs_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::vector<std::pair<double, std::map<std::string, double>>> cpu_history_;  // (s since start, per role)
   std::thread thread_;
 };
 

@@ -109,11 +109,13 @@ TEST(Recording, CountsAreExactFor16SatellitesOverOneOrbit) {
               bytes / static_cast<double>(n * k));
 }
 
-// Kills one process of a paced default run once it has recorded a few hundred steps; returns the recording's content and the launcher's log.
-RecordingContent run_and_kill(const std::string& name, const std::string& victim_name, const std::string& domain,
-                              std::string* log, std::string* out_dir) {
+// Kills one process of a paced default run once it has recorded a few hundred steps; returns the recording's
+// content and the launcher's log.
+RecordingContent run_and_kill(const std::string& name, const std::string& victim_name,
+                              const std::string& domain, std::string* log, std::string* out_dir) {
   const std::string out = temp_dir(name);
-  CliRun r = start_cli({"run", kDefault, "--out", out, "--realtime", "300", "--domain", domain}, out + "/cli.log");
+  CliRun r =
+      start_cli({"run", kDefault, "--out", out, "--realtime", "300", "--domain", domain}, out + "/cli.log");
   auto kids = wait_for_children(r.pid, 6);
   EXPECT_EQ(kids.size(), 6u);
   // Kill once the recording holds a few hundred steps (written chunks), however long the start-up took.
@@ -180,8 +182,8 @@ TEST(Recording, DigestIsEqualForTwoRunsOfOneScenarioAndDiffersForAnother) {
     return digest_of(out);
   };
   const std::string a = run("rec-dig-a", {"--domain", "72", "--duration", "600"});
-  const std::string b = run("rec-dig-b", {"--domain", "72", "--duration", "600", "--debug-publish-jitter-us", "300",
-                                          "--start-order", "satellites-first", "--realtime", "2000"});
+  const std::string b = run("rec-dig-b", {"--domain", "72", "--duration", "600", "--debug-publish-jitter-us",
+                                          "300", "--start-order", "satellites-first", "--realtime", "2000"});
   const std::string c = run("rec-dig-c", {"--domain", "72", "--duration", "599"});
   EXPECT_EQ(a.size(), 64u) << a;
   EXPECT_EQ(a, b);
@@ -202,8 +204,8 @@ TEST(Replay, TypedReaderReceivesEveryRecordedState) {
   dds::RunParticipant p(po, run_id);
   auto* reader = p.reader(p.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic),
                           dds::latched_reader_qos(true, 8));
-  CliRun rep = start_cli({"replay", out + "/recording.mcap", "--rate", "0", "--domain", "74", "--run-id", run_id,
-                          "--wait-for-readers", "20", "--topics", dds::kSatelliteStateTopic},
+  CliRun rep = start_cli({"replay", out + "/recording.mcap", "--rate", "0", "--domain", "74", "--run-id",
+                          run_id, "--wait-for-readers", "20", "--topics", dds::kSatelliteStateTopic},
                          out + "/replay.log");
   std::map<std::string, constellation::SatelliteState> last;
   std::size_t received = 0;

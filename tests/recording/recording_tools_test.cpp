@@ -1,5 +1,5 @@
-// The tools' view of a recording: CSV export (columns, units, exact values, growing sequences), the replay key
-// hash against the generated getKey, the digest's field exclusion, and RecordingFile on a recording made
+// The tools' view of a recording: CSV export (columns, units, exact values, growing sequences), the replay
+// key hash against the generated getKey, the digest's field exclusion, and RecordingFile on a recording made
 // from payloads serialized by the generated types.
 #include <filesystem>
 #include <fstream>
@@ -59,7 +59,8 @@ constellation::SatelliteState state(const std::string& id, std::uint64_t k) {
 }
 
 std::string temp(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / ("cs-rec-tools-" + std::to_string(::getpid()) + name);
+  const auto p =
+      std::filesystem::temp_directory_path() / ("cs-rec-tools-" + std::to_string(::getpid()) + name);
   std::filesystem::create_directories(p);
   return p.string();
 }
@@ -86,7 +87,8 @@ TEST(KeyHash, EqualsTheGeneratedGetKeyForStringKeys) {
   r.deputy_id("deputy-2");
   const Bytes b = serialize<constellation::RelativeStatePubSubType>(r);
   const auto& t = type_of("constellation::RelativeState", keep);
-  EXPECT_EQ(key_hash(decode_cdr(t, b.data(), b.size())), generated_key<constellation::RelativeStatePubSubType>(r));
+  EXPECT_EQ(key_hash(decode_cdr(t, b.data(), b.size())),
+            generated_key<constellation::RelativeStatePubSubType>(r));
   // Two keys in another order are another instance.
   constellation::RelativeState swapped;
   swapped.chief_id("deputy-2");
@@ -124,7 +126,8 @@ std::string make_recording(const std::string& dir) {
     a.sat_id("chief");
     a.step(k);
     a.mode(k < 10 ? "4-wheel" : "3-wheel, \"degraded\"");
-    for (std::uint64_t i = 0; i < (k < 10 ? 3u : 4u); ++i) a.wheel_momentum_Nms().push_back(0.001 * static_cast<double>(i + k));
+    for (std::uint64_t i = 0; i < (k < 10 ? 3u : 4u); ++i)
+      a.wheel_momentum_Nms().push_back(0.001 * static_cast<double>(i + k));
     b = serialize<constellation::AdcsTelemetryPubSubType>(a);
     w.write_message(ad, seq++, k * 500000000ull, k * 500000000ull, b.data(), b.size());
   }
@@ -141,7 +144,8 @@ TEST(CsvExport, ColumnsUnitsValuesAndGrowingSequences) {
   const auto s = lines(dir + "/csv/" + csv_file_name("cs/satellite_state"));
   ASSERT_EQ(s.size(), 41u);
   EXPECT_EQ(s[0].substr(0, 80),
-            std::string("log_time_ns,sat_id,step,t_s (s),r_eci_m[0] (m),r_eci_m[1] (m),r_eci_m[2] (m),v_eci").substr(0, 80));
+            std::string("log_time_ns,sat_id,step,t_s (s),r_eci_m[0] (m),r_eci_m[1] (m),r_eci_m[2] (m),v_eci")
+                .substr(0, 80));
   // Doubles round-trip exactly.
   std::istringstream row(s[4]);  // header, chief 0, deputy 0, chief 1, deputy 1
   std::vector<std::string> cells;
@@ -151,7 +155,8 @@ TEST(CsvExport, ColumnsUnitsValuesAndGrowingSequences) {
   EXPECT_EQ(std::stod(cells[4]), 6771e3 + 0.1);
   EXPECT_EQ(std::stod(cells[5]), -1.0 / 3.0);
   EXPECT_EQ(std::stod(cells[6]), 1e-300);
-  // The wheel sequence has 4 columns (its longest), empty in the rows with 3 wheels; quoted text stays one cell.
+  // The wheel sequence has 4 columns (its longest), empty in the rows with 3 wheels; quoted text stays one
+  // cell.
   const auto a = lines(dir + "/csv/" + csv_file_name("cs/adcs_telemetry"));
   EXPECT_NE(a[0].find("wheel_momentum_Nms[3] (N*m*s)"), std::string::npos) << a[0];
   EXPECT_EQ(a[0].find("wheel_momentum_Nms[4]"), std::string::npos) << a[0];
@@ -186,13 +191,14 @@ TEST(RecordingFile, TypesChannelsAndDecodesEveryMessage) {
   const std::string dir = temp("file");
   RecordingFile f(make_recording(dir));
   std::map<std::string, int> n;
-  const McapReadReport r = f.for_each([&](const ChannelType& t, const McapMessageView&, const DecodedMessage* d) {
-    ASSERT_NE(d, nullptr) << t.problem;
-    ++n[t.channel->topic];
-    if (t.channel->topic == "cs/satellite_state") {
-      EXPECT_EQ(d->find("mass_kg")->d, 26.0);
-    }
-  });
+  const McapReadReport r =
+      f.for_each([&](const ChannelType& t, const McapMessageView&, const DecodedMessage* d) {
+        ASSERT_NE(d, nullptr) << t.problem;
+        ++n[t.channel->topic];
+        if (t.channel->topic == "cs/satellite_state") {
+          EXPECT_EQ(d->find("mass_kg")->d, 26.0);
+        }
+      });
   EXPECT_TRUE(r.has_footer);
   EXPECT_EQ(n["cs/satellite_state"], 40);
   EXPECT_EQ(n["cs/environment_model"], 1);
