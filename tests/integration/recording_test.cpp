@@ -236,3 +236,32 @@ TEST(Replay, TypedReaderReceivesEveryRecordedState) {
 
 }  // namespace
 }  // namespace cs::test
+
+namespace cs::test {
+namespace {
+
+TEST(Replay, PacesAtTheRequestedRateAndStepwise) {
+  const std::string out = temp_dir("replay-rate");
+  CliRun r = run_cli({"run", kDefault, "--out", out, "--quiet", "--duration", "200", "--domain", "75"},
+                     out + "/cli.log", 120);
+  ASSERT_EQ(r.exit_code, 0) << read_file(out + "/cli.log");
+  // 200 simulated seconds at 100x: about 2 s of wall time (the first sample goes at once).
+  CliRun paced =
+      run_cli({"replay", out + "/recording.mcap", "--rate", "100", "--domain", "75"}, out + "/paced.log", 60);
+  EXPECT_EQ(paced.exit_code, 0) << read_file(out + "/paced.log");
+  EXPECT_GT(paced.seconds, 1.9) << read_file(out + "/paced.log");
+  EXPECT_LT(paced.seconds, 8.0) << read_file(out + "/paced.log");
+  CliRun stepwise = run_cli({"replay", out + "/recording.mcap", "--step", "--rate", "0", "--domain", "75"},
+                            out + "/step.log", 60);
+  EXPECT_EQ(stepwise.exit_code, 0) << read_file(out + "/step.log");
+  EXPECT_NE(read_file(out + "/step.log").find("200 steps"), std::string::npos)
+      << read_file(out + "/step.log");
+  // A topic the recording does not hold is refused.
+  CliRun bad = run_cli({"replay", out + "/recording.mcap", "--topics", "cs/no_such_topic", "--domain", "75"},
+                       out + "/bad.log", 30);
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(read_file(out + "/bad.log").find("no topic cs/no_such_topic"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cs::test
