@@ -7,7 +7,7 @@ target_link_libraries(cs_math PUBLIC Eigen3::Eigen)
 
 file(GLOB CS_MODELS_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/models/*.cpp)
 add_library(cs_models STATIC ${CS_MODELS_SRC})
-target_link_libraries(cs_models PUBLIC cs_math SUNDIALS::arkode SUNDIALS::nvecserial)
+target_link_libraries(cs_models PUBLIC cs_math SUNDIALS::arkode SUNDIALS::nvecserial PRIVATE OpenSSL::Crypto)
 
 file(GLOB CS_DIGEST_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/digest/*.cpp)
 add_library(cs_digest STATIC ${CS_DIGEST_SRC})

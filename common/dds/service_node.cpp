@@ -6,6 +6,7 @@
 #include "RunControlPubSubTypes.h"
 #include "dds/qos_profiles.h"
 #include "dds/topic_names.h"
+#include "process/shutdown_signal.h"
 
 namespace cs::dds {
 
@@ -54,8 +55,11 @@ ServiceNode::ServiceNode(const Scenario& sc, std::string process_name, constella
 }
 
 ServiceNode::~ServiceNode() {
-  // The last samples (final state, status, end of run) must reach the recorder before the writers go.
-  dds_->wait_for_acknowledgments(2.0);
+  // The last samples (final state, status, end of run) must reach the recorder before the writers go. When
+  // the run was aborted or this process is being stopped, a dead peer's readers may still count as matched
+  // (until its lease expires): do not wait for them long.
+  const bool orderly = !shutdown_requested() && !grants_.aborted();
+  dds_->wait_for_acknowledgments(orderly ? 2.0 : 0.2);
   dds_.reset();  // entities first, while the listener (this) is alive
 }
 

@@ -8,3 +8,13 @@ add_executable(constellation_bench
 target_link_libraries(constellation_bench PRIVATE cs_sim cs_dds nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(constellation_bench PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        CS_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+
+# igrf_bench: IGRF-14 field evaluations per second at degree 13 and 1 against the dipole (a measurement).
+add_executable(igrf_bench igrf_bench.cpp)
+target_link_libraries(igrf_bench PRIVATE cs_models)
+target_compile_definitions(igrf_bench PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# gost_profile: GOST R 25645.166-2004 density along one 340 km orbit as CSV (plot: plot_gost_profile.py).
+add_executable(gost_profile gost_profile.cpp)
+target_link_libraries(gost_profile PRIVATE cs_models)
+target_compile_definitions(gost_profile PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
