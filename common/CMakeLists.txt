@@ -8,6 +8,8 @@ target_link_libraries(cs_math PUBLIC Eigen3::Eigen)
 file(GLOB CS_MODELS_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/models/*.cpp)
 add_library(cs_models STATIC ${CS_MODELS_SRC})
 target_link_libraries(cs_models PUBLIC cs_math SUNDIALS::arkode SUNDIALS::nvecserial PRIVATE OpenSSL::Crypto)
+# Model data (IGRF coefficients, GOST tables) are read at run time from the source tree (or $CS_MODEL_DATA_DIR).
+target_compile_definitions(cs_models PRIVATE CS_MODEL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/data")
 
 file(GLOB CS_DIGEST_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/digest/*.cpp)
 add_library(cs_digest STATIC ${CS_DIGEST_SRC})

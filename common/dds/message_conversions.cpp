@@ -18,13 +18,18 @@ constellation::EnvironmentModel to_msg(const EnvironmentConfig& cfg, const std::
   m.atmosphere_corotates(cfg.atmosphere.corotating);
   m.atmosphere_model(to_string(cfg.atmosphere.kind));
   m.constant_density_kg_m3(cfg.atmosphere.constant_density_kg_m3);
-  m.magnetic_model(cfg.magnetic == MagneticFieldKind::kTiltedDipole ? "tilted-dipole" : "none");
   m.dipole_g10_nT(cfg.dipole.g10_nT);
   m.dipole_g11_nT(cfg.dipole.g11_nT);
   m.dipole_h11_nT(cfg.dipole.h11_nT);
   m.f107_sfu(cfg.space_weather.f107);
   m.f107_avg_sfu(cfg.space_weather.f107_avg);
   m.kp(cfg.space_weather.kp);
+  m.igrf_degree(static_cast<std::uint16_t>(cfg.igrf_degree));
+  m.magnetic_model(cfg.magnetic == MagneticFieldKind::kIgrf           ? "igrf"
+                   : cfg.magnetic == MagneticFieldKind::kTiltedDipole ? "tilted-dipole"
+                                                                      : "none");
+  m.shadow_model(cfg.shadow == ShadowModel::kConical ? "conical" : "cylindrical");
+  m.space_weather_table(cfg.space_weather.table_path.substr(0, 255));
   return m;
 }
 
@@ -41,10 +46,17 @@ EnvironmentConfig from_msg(const constellation::EnvironmentModel& m) {
   const std::string atm = m.atmosphere_model().to_string();
   cfg.atmosphere.kind = atm == "constant"      ? AtmosphereKind::kConstant
                         : atm == "exponential" ? AtmosphereKind::kExponential
+                        : atm == "gost"        ? AtmosphereKind::kGost
                                                : AtmosphereKind::kNone;
   cfg.atmosphere.constant_density_kg_m3 = m.constant_density_kg_m3();
-  cfg.magnetic = m.magnetic_model().to_string() == "tilted-dipole" ? MagneticFieldKind::kTiltedDipole
-                                                                   : MagneticFieldKind::kNone;
+  const std::string field = m.magnetic_model().to_string();
+  cfg.magnetic = field == "tilted-dipole" ? MagneticFieldKind::kTiltedDipole
+                 : field == "igrf"        ? MagneticFieldKind::kIgrf
+                                          : MagneticFieldKind::kNone;
+  cfg.igrf_degree = m.igrf_degree();
+  cfg.shadow =
+      m.shadow_model().to_string() == "cylindrical" ? ShadowModel::kCylindrical : ShadowModel::kConical;
+  cfg.space_weather.table_path = m.space_weather_table().to_string();
   cfg.dipole.g10_nT = m.dipole_g10_nT();
   cfg.dipole.g11_nT = m.dipole_g11_nT();
   cfg.dipole.h11_nT = m.dipole_h11_nT();
@@ -61,6 +73,11 @@ void fill_sample(const EnvironmentSampleData& s, constellation::EnvironmentSampl
   msg->b_eci_T(to_array(s.b_eci_T));
   msg->sun_dir_eci(to_array(s.sun_dir_eci));
   msg->in_eclipse(s.in_eclipse);
+  msg->illumination(s.illumination);
+  msg->wind_eci_m_s(to_array(s.wind_eci_m_s));
+  msg->f107_sfu(s.space_weather.f107_sfu);
+  msg->f81_sfu(s.space_weather.f81_sfu);
+  msg->kp(s.space_weather.kp_daily);
 }
 
 EnvironmentSampleData from_msg(const constellation::EnvironmentSample& m) {
@@ -71,6 +88,11 @@ EnvironmentSampleData from_msg(const constellation::EnvironmentSample& m) {
   s.b_eci_T = to_vec3(m.b_eci_T());
   s.sun_dir_eci = to_vec3(m.sun_dir_eci());
   s.in_eclipse = m.in_eclipse();
+  s.illumination = m.illumination();
+  s.wind_eci_m_s = to_vec3(m.wind_eci_m_s());
+  s.space_weather.f107_sfu = m.f107_sfu();
+  s.space_weather.f81_sfu = m.f81_sfu();
+  s.space_weather.kp_daily = m.kp();
   return s;
 }
 

@@ -1,12 +1,13 @@
-// Calendar epochs and Earth rotation — MODELS.md §1: ISO-8601 UTC parsing, Julian dates (Fliegel–Van Flandern),
-// calendar date of a Julian date (Meeus ch. 7), day of year and NOAA decimal year, Julian centuries of TT,
-// GMST IAU 1982 (Vallado eq. 3-47) and the IAU 2000 Earth rotation angle (IERS Conventions 2010 eq. 5.15).
-// Documented approximations: UT1 = UTC (|UT1 − UTC| < 0.9 s, i.e. < 14″ of Earth rotation) and
-// TT = UTC + 69.184 s (32.184 s + the 37 leap seconds in force since 2017-01-01); both offsets are parameters.
-// The simulator rotates the Earth with GMST IAU 1982 (EarthAngleModel::kGmstIau1982): its ECI frame is the
-// mean equator and equinox of date without precession/nutation (MODELS.md §1), which GMST refers to; ERA is
-// measured from the CIO instead of the equinox: GMST − ERA ≈ 0.0145″ + 4612.16″ T_TT (IERS Conventions 2010
-// eq. 5.32), i.e. equal at J2000.0 and drifting apart by the precession in right ascension, 0.0128° per year.
+// Calendar epochs and Earth rotation — MODELS.md §1: ISO-8601 UTC parsing, Julian dates (Fliegel–Van
+// Flandern), calendar date of a Julian date (Meeus ch. 7), day of year and NOAA decimal year, Julian
+// centuries of TT, GMST IAU 1982 (Vallado eq. 3-47) and the IAU 2000 Earth rotation angle (IERS Conventions
+// 2010 eq. 5.15). Documented approximations: UT1 = UTC (|UT1 − UTC| < 0.9 s, i.e. < 14″ of Earth rotation)
+// and TT = UTC + 69.184 s (32.184 s + the 37 leap seconds in force since 2017-01-01); both offsets are
+// parameters. The simulator rotates the Earth with GMST IAU 1982 (EarthAngleModel::kGmstIau1982): its ECI
+// frame is the mean equator and equinox of date without precession/nutation (MODELS.md §1), which GMST refers
+// to; ERA is measured from the CIO instead of the equinox: GMST − ERA ≈ 0.0145″ + 4612.16″ T_TT (IERS
+// Conventions 2010 eq. 5.32), i.e. equal at J2000.0 and drifting apart by the precession in right ascension,
+// 0.0128° per year.
 #pragma once
 #include <optional>
 #include <string>
@@ -43,14 +44,15 @@ struct CalendarDate {
   double second = 0;
 };
 
-// Gregorian calendar date/time of a Julian date (inverse of julian_date; Meeus, Astronomical Algorithms ch. 7).
-// Whole seconds are rounded to 1 µs so that julian_date(...) of an exact minute comes back as that minute.
+// Gregorian calendar date/time of a Julian date (inverse of julian_date; Meeus, Astronomical Algorithms,
+// ch. 7). The time of day is rounded to 0.1 ms (a double JD near 2.45e6 resolves 40 µs), so that an exact
+// minute comes back as that minute; a rounding up to 24:00 carries into the next day.
 CalendarDate calendar_from_jd(double jd);
 
 bool is_leap_year(int year);
-int days_in_year(int year);                       // 365 or 366
-int day_of_year(int year, int month, int day);    // 1 January = 1
-int day_of_year(double jd_utc);                   // of the UTC calendar day containing jd_utc
+int days_in_year(int year);                     // 365 or 366
+int day_of_year(int year, int month, int day);  // 1 January = 1
+int day_of_year(double jd_utc);                 // of the UTC calendar day containing jd_utc
 
 // Decimal year, NOAA/IGRF convention: year + (day_of_year − 1 + UT_hours/24) / days_in_year.
 // 2022-10-05 00:00 UTC -> 2022.75890 (../data/igrf/CHECK_VALUES.md).

@@ -51,6 +51,7 @@ DensitySample atmosphere_density(const AtmosphereConfig& cfg, double altitude_m)
     }
     case AtmosphereKind::kExponential:
       return exponential_density(altitude_m);
+    case AtmosphereKind::kGost:
     case AtmosphereKind::kNone:
       break;
   }
@@ -65,6 +66,8 @@ const char* to_string(AtmosphereKind k) {
       return "constant";
     case AtmosphereKind::kExponential:
       return "exponential";
+    case AtmosphereKind::kGost:
+      return "gost";
   }
   return "unknown";
 }

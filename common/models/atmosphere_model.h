@@ -1,12 +1,13 @@
 // Atmosphere density models of MODELS.md §11: constant (the controller's assumption) and the exponential
-// model of Vallado Table 8-4 (common/models/data/atmosphere_exponential.md, copied with its sources from the shared data). GOST R 25645.166-2004 arrives in a later
-// issue.
+// model of Vallado Table 8-4 (common/models/data/atmosphere_exponential.md, copied with its sources from the
+// shared data). GOST R 25645.166-2004 (kGost) needs position, time, Sun and space weather: it lives in
+// gost_atmosphere.h and EnvironmentModels evaluates it.
 #pragma once
 #include <string>
 
 namespace cs {
 
-enum class AtmosphereKind { kNone, kConstant, kExponential };
+enum class AtmosphereKind { kNone, kConstant, kExponential, kGost };
 
 struct AtmosphereConfig {
   AtmosphereKind kind = AtmosphereKind::kExponential;
@@ -23,6 +24,7 @@ struct DensitySample {
 // Vallado Table 8-4: ρ = ρ0 exp(−(h − h0)/H) in the band holding h (h in m above the ellipsoid).
 DensitySample exponential_density(double altitude_m);
 
+// Constant and exponential models (kGost and kNone give no density here).
 DensitySample atmosphere_density(const AtmosphereConfig& cfg, double altitude_m);
 
 const char* to_string(AtmosphereKind k);

@@ -34,12 +34,12 @@ SatelliteOrbitModel::SatelliteOrbitModel(const SpacecraftConfig& sc, const Envir
     : sc_(sc), env_(env) {
   sc_.q_body_to_lvlh.normalize();
   // A lambda in a member function has the class's access to held_ and continuous_ of the active model.
-  AccelerationFn accel = [](double /*t*/, const Vec3& r, const Vec3& v) -> Vec3 {
+  AccelerationFn accel = [](double t, const Vec3& r, const Vec3& v) -> Vec3 {
     const SatelliteOrbitModel* self = tl_active;
     if (self == nullptr) throw std::logic_error("SatelliteOrbitModel: integrator called outside advance()");
     double rho = 0;
     if (self->continuous_) {
-      rho = self->continuous_->density_at(r).density_kg_m3;
+      rho = self->continuous_->density_at(r, t).density_kg_m3;
     } else {
       rho = self->held_.density_kg_m3;
       const double h_scale = self->held_.density_scale_height_m;

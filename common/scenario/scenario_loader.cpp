@@ -149,8 +149,12 @@ class Loader {
   }
 
   void read_environment(const Value& v) {
-    const Map m = v.map({"gravity", "atmosphere", "magnetic_field", "space_weather"});
+    const Map m = v.map({"gravity", "atmosphere", "magnetic_field", "space_weather", "shadow", "data_dir"});
     EnvironmentConfig& env = sc_.environment;
+    if (const auto x = m.get("data_dir")) {
+      env.data_dir = relative_to_scenario(x->string());
+      if (!std::filesystem::is_directory(env.data_dir)) x->fail("no such folder: " + env.data_dir);
+    }
     if (const auto g = m.get("gravity")) {
       const Map gm = g->map({"j2"});
       if (const auto x = gm.get("j2")) env.gravity.j2_enabled = x->boolean();
@@ -159,42 +163,77 @@ class Loader {
       const Map am = a->map({"model", "density_kg_m3", "corotating"});
       if (const auto x = am.get("model")) {
         const AtmosphereKind kinds[] = {AtmosphereKind::kNone, AtmosphereKind::kConstant,
-                                        AtmosphereKind::kExponential};
-        env.atmosphere.kind = kinds[x->choice({"none", "constant", "exponential"})];
+                                        AtmosphereKind::kExponential, AtmosphereKind::kGost};
+        env.atmosphere.kind = kinds[x->choice({"none", "constant", "exponential", "gost"})];
+        if (env.atmosphere.kind == AtmosphereKind::kGost) {
+          require_data_file(*x, env.data_dir + "/gost_atmosphere/table2_low_altitude_coefficients.csv");
+        }
       }
       if (const auto x = am.get("density_kg_m3")) {
         if (env.atmosphere.kind != AtmosphereKind::kConstant) {
-          x->fail(std::string("only used by model 'constant'; the model here is ") +
-                  (env.atmosphere.kind == AtmosphereKind::kNone ? "'none'" : "'exponential'") +
-                  (am.has("model") ? "" : " (the default)"));
+          x->fail(std::string("only used by model 'constant'; the model here is '") +
+                  to_string(env.atmosphere.kind) + "'" + (am.has("model") ? "" : " (the default)"));
         }
         env.atmosphere.constant_density_kg_m3 = x->number(Range::positive());
       }
       if (const auto x = am.get("corotating")) env.atmosphere.corotating = x->boolean();
     }
     if (const auto f = m.get("magnetic_field")) {
-      const Map fm = f->map({"model", "g10_nT", "g11_nT", "h11_nT"});
+      const Map fm = f->map({"model", "degree", "g10_nT", "g11_nT", "h11_nT"});
       if (const auto x = fm.get("model")) {
-        env.magnetic = x->choice({"none", "tilted-dipole"}) == 0 ? MagneticFieldKind::kNone
-                                                                 : MagneticFieldKind::kTiltedDipole;
+        const MagneticFieldKind kinds[] = {MagneticFieldKind::kNone, MagneticFieldKind::kTiltedDipole,
+                                           MagneticFieldKind::kIgrf};
+        env.magnetic = kinds[x->choice({"none", "tilted-dipole", "igrf"})];
+        if (env.magnetic == MagneticFieldKind::kIgrf)
+          require_data_file(*x, env.data_dir + "/igrf/igrf14coeffs.txt");
+      }
+      if (const auto x = fm.get("degree")) {
+        if (env.magnetic != MagneticFieldKind::kIgrf) x->fail("only used by model 'igrf'");
+        env.igrf_degree = static_cast<int>(x->integer(1, 13));
       }
       const std::pair<const char*, double*> coefficients[] = {
           {"g10_nT", &env.dipole.g10_nT}, {"g11_nT", &env.dipole.g11_nT}, {"h11_nT", &env.dipole.h11_nT}};
       for (const auto& [key, target] : coefficients) {
         if (const auto x = fm.get(key)) {
           if (env.magnetic != MagneticFieldKind::kTiltedDipole) {
-            x->fail("only used by model 'tilted-dipole'; the model here is 'none'");
+            x->fail("only used by model 'tilted-dipole'");
           }
           *target = x->number(Range::closed(-1e5, 1e5));
         }
       }
     }
-    if (const auto w = m.get("space_weather")) {
-      const Map wm = w->map({"f107", "f107_avg", "kp"});
-      if (const auto x = wm.get("f107")) env.space_weather.f107 = x->number(Range::closed(0, 1000));
-      if (const auto x = wm.get("f107_avg")) env.space_weather.f107_avg = x->number(Range::closed(0, 1000));
-      if (const auto x = wm.get("kp")) env.space_weather.kp = x->number(Range::closed(0, 9));
+    if (const auto x = m.get("shadow")) {
+      env.shadow =
+          x->choice({"cylindrical", "conical"}) == 0 ? ShadowModel::kCylindrical : ShadowModel::kConical;
     }
+    if (const auto w = m.get("space_weather")) {
+      const Map wm = w->map({"f107", "f107_avg", "kp", "kp_3h", "table"});
+      SpaceWeatherConfig& sw = env.space_weather;
+      if (const auto x = wm.get("f107")) sw.f107 = x->number({0, 1000, true, false});
+      if (const auto x = wm.get("f107_avg")) sw.f107_avg = x->number({0, 1000, true, false});
+      if (const auto x = wm.get("kp")) sw.kp = x->number(Range::closed(0, 9));
+      if (const auto x = wm.get("kp_3h")) sw.kp_3h = x->number(Range::closed(0, 9));
+      if (const auto x = wm.get("table")) {
+        for (const char* k : {"f107", "f107_avg", "kp", "kp_3h"}) {
+          if (wm.has(k))
+            x->fail(std::string("give either a table or constant indices, not both ('") + k + "')");
+        }
+        sw.table_path = relative_to_scenario(x->string());
+        require_data_file(*x, sw.table_path);
+      }
+    }
+  }
+
+  // A path of the scenario relative to the scenario file's folder.
+  std::string relative_to_scenario(const std::string& p) const {
+    const std::filesystem::path path(p);
+    if (path.is_absolute() || file_.empty()) return path.string();
+    return (std::filesystem::path(file_).parent_path() / path).lexically_normal().string();
+  }
+
+  static void require_data_file(const Value& at, const std::string& path) {
+    if (!std::filesystem::is_regular_file(path))
+      at.fail("needs the data file " + path + ", which does not exist");
   }
 
   void read_integrator(const Value& v) {

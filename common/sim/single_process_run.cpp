@@ -27,7 +27,7 @@ void digest_state(StateDigest& d, std::uint64_t k, const SatelliteOrbitModel& m)
 
 SingleProcessResult run_single_process(const Scenario& sc, CouplingMode mode, const StateObserver& observe) {
   const auto start = std::chrono::steady_clock::now();
-  const EnvironmentModels env(sc.environment);
+  EnvironmentModels env(sc.environment);
   std::vector<std::unique_ptr<SatelliteOrbitModel>> sats;
   std::vector<StateDigest> digests(sc.satellites.size());
   for (const auto& spec : sc.satellites) {

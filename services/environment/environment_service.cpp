@@ -45,7 +45,8 @@ class EnvironmentService : public fdds::DataReaderListener {
                              dds::stream_reader_qos(n), "", this);
     waitset_.attach_condition(node_.wake());
     rc_cond_ = &node_.run_control_reader()->get_statuscondition();
-    rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+    rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available()
+                                   << fdds::StatusMask::subscription_matched());
     waitset_.attach_condition(*rc_cond_);
     match_cond_ = &state_reader_->get_statuscondition();
     match_cond_->set_enabled_statuses(fdds::StatusMask::subscription_matched());
@@ -89,6 +90,8 @@ class EnvironmentService : public fdds::DataReaderListener {
   int run() {
     node_.publish_status(constellation::PROC_STARTING, 0, 0, "");
     auto model_msg = dds::to_msg(sc_.environment, node_.run_id());
+    model_msg.description(models_.description().substr(0, 511));
+    std::cout << "environment: " << models_.description() << std::endl;
     model_writer_->write(&model_msg);
     const auto deadline = Clock::now() + std::chrono::seconds(120);
     bool ready = false;

@@ -39,7 +39,7 @@ StateVector initial(const EnvironmentConfig& env) {
 std::vector<double> lockstep_run(int steps, bool corotating) {
   EnvironmentConfig env = environment();
   env.atmosphere.corotating = corotating;
-  const EnvironmentModels models(env);
+  EnvironmentModels models(env);
   SatelliteOrbitModel m(tablet_sat(), env, IntegratorSettings{}, 0, initial(env));
   std::vector<double> out;
   for (int k = 0; k < steps; ++k) {
@@ -67,7 +67,7 @@ TEST(SatelliteOrbitModel, HeldSampleTracksContinuousDensity) {
   // density evaluated continuously (exact inside a band; the error comes from steps that straddle a band
   // base), and is far better than holding ρ_k constant over the step.
   EnvironmentConfig env = environment();
-  const EnvironmentModels models(env);
+  EnvironmentModels models(env);
   const StateVector s0 =
       elements_to_eci({6711e3, 0.01, 51.7 * M_PI / 180, 0.3, 0.5, 0.1}, env.gravity.mu_m3_s2);
   SatelliteOrbitModel held(tablet_sat(), env, IntegratorSettings{}, 0, s0);
@@ -141,7 +141,7 @@ TEST(SatelliteOrbitModel, AttitudeHeldInLvlh) {
 
 TEST(SatelliteOrbitModel, SafeWhenMoved) {
   EnvironmentConfig env = environment();
-  const EnvironmentModels models(env);
+  EnvironmentModels models(env);
   std::vector<SatelliteOrbitModel> v;
   v.emplace_back(tablet_sat(), env, IntegratorSettings{}, 0, initial(env));
   for (int k = 0; k < 8; ++k)

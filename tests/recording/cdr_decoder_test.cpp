@@ -448,6 +448,10 @@ TEST(CdrDecoder, EnvironmentModel) {
     m.f107_sfu(150.0 + v);
     m.f107_avg_sfu(value(v, 3));
     m.kp(value(v, 4));
+    m.igrf_degree(static_cast<std::uint16_t>(v + 1));
+    m.shadow_model(text(std::size_t(v * 3) % 33, v + 3));
+    m.space_weather_table(text(std::size_t(v * 41) % 257, v + 4));
+    m.description(text(std::size_t(v * 83 + 5) % 513, v + 5));
     Expected e;
     e.s("run_id", m.run_id().to_string())
         .d("epoch_jd_utc", m.epoch_jd_utc())
@@ -466,7 +470,11 @@ TEST(CdrDecoder, EnvironmentModel) {
         .d("dipole_h11_nT", m.dipole_h11_nT())
         .d("f107_sfu", m.f107_sfu())
         .d("f107_avg_sfu", m.f107_avg_sfu())
-        .d("kp", m.kp());
+        .d("kp", m.kp())
+        .u("igrf_degree", IdlKind::kUInt16, m.igrf_degree())
+        .s("shadow_model", m.shadow_model().to_string())
+        .s("space_weather_table", m.space_weather_table().to_string())
+        .s("description", m.description().to_string());
     check<constellation::EnvironmentModelPubSubType>("EnvironmentModel.idl",
                                                      "constellation::EnvironmentModel", m, e);
   }
@@ -485,6 +493,11 @@ TEST(CdrDecoder, EnvironmentSample) {
     for (int k = 0; k < 3; ++k) s.b_eci_T()[k] = value(v, 4 + k);
     for (int k = 0; k < 3; ++k) s.sun_dir_eci()[k] = value(v, 7 + k);
     s.in_eclipse(v % 2 == 1);
+    s.illumination(value(v, 10));
+    for (int k = 0; k < 3; ++k) s.wind_eci_m_s()[k] = value(v, 11 + k);
+    s.f107_sfu(value(v, 14));
+    s.f81_sfu(value(v, 15));
+    s.kp(value(v, 16));
     Expected e;
     e.s("sat_id", s.sat_id().to_string(), true)
         .u("step", IdlKind::kUInt64, s.step())
@@ -494,7 +507,12 @@ TEST(CdrDecoder, EnvironmentSample) {
         .d("altitude_m", s.altitude_m())
         .dv("b_eci_T", s.b_eci_T())
         .dv("sun_dir_eci", s.sun_dir_eci())
-        .u("in_eclipse", IdlKind::kBool, s.in_eclipse());
+        .u("in_eclipse", IdlKind::kBool, s.in_eclipse())
+        .d("illumination", s.illumination())
+        .dv("wind_eci_m_s", s.wind_eci_m_s())
+        .d("f107_sfu", s.f107_sfu())
+        .d("f81_sfu", s.f81_sfu())
+        .d("kp", s.kp());
     check<constellation::EnvironmentSamplePubSubType>("EnvironmentSample.idl",
                                                       "constellation::EnvironmentSample", s, e);
   }
@@ -571,10 +589,10 @@ TEST(CdrDecoder, FailureRequestAndDecision) {
 // The types the tests above decode (ctest runs every test in its own process, so the list is explicit; a
 // new IDL struct fails here until it gets its decode test and its name is added).
 const std::set<std::string> kTypesWithDecodeTests = {
-    "constellation::SatelliteState",   "constellation::RunControl",       "constellation::FailureCommand",
-    "constellation::ProcessStatus",    "constellation::AdcsTelemetry",    "constellation::RelativeState",
-    "constellation::Event",            "constellation::EnvironmentModel", "constellation::EnvironmentSample",
-    "constellation::AttitudeCommand",  "constellation::FailureRequest",   "constellation::FailureDecision"};
+    "constellation::SatelliteState",  "constellation::RunControl",       "constellation::FailureCommand",
+    "constellation::ProcessStatus",   "constellation::AdcsTelemetry",    "constellation::RelativeState",
+    "constellation::Event",           "constellation::EnvironmentModel", "constellation::EnvironmentSample",
+    "constellation::AttitudeCommand", "constellation::FailureRequest",   "constellation::FailureDecision"};
 
 TEST(CdrDecoder, EveryIdlStructHasADecodeTest) {
   for (const auto& name : tested_structs()) EXPECT_TRUE(kTypesWithDecodeTests.count(name)) << name;
@@ -888,6 +906,13 @@ TEST(IdlFieldUnits, EveryIdlField) {
       {"grant_number", ""},
       {"granted_through_step", ""},
       {"in_eclipse", ""},
+      {"illumination", ""},
+      {"igrf_degree", ""},
+      {"shadow_model", ""},
+      {"space_weather_table", ""},
+      {"description", ""},
+      {"wind_eci_m_s", "m/s"},
+      {"f81_sfu", "sfu"},
       {"j2", ""},
       {"j2_enabled", ""},
       {"kp", ""},
