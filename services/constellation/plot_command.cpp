@@ -58,6 +58,7 @@ nlohmann::json run_info(const std::string& recording, const recording::CsvExport
       j["mu_m3_s2"] = sc.environment.gravity.mu_m3_s2;
       j["earth_rotation_rad_s"] = sc.environment.earth.rate_rad_s;
       j["earth_angle_at_epoch_rad"] = sc.environment.earth.angle_at_epoch_rad;
+      j["mean_earth_radius_m"] = sc.mean_earth_radius_m;
     } catch (const std::exception& e) {
       std::cerr << "constellation: the recorded scenario does not load (" << e.what()
                 << "); the report goes without formation pairs" << std::endl;

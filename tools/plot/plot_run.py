@@ -683,23 +683,34 @@ class Report:
 
     # --- 2 altitude -------------------------------------------------------------------------------------------
     def fig_altitude(self):
-        fig, ax = plt.subplots(figsize=(10, 5))
-        lo, hi = [], []
+        # Two altitudes: above the WGS-84 ellipsoid (what the density model uses), and r − R_mean with the mean
+        # Earth radius, the "altitude" of [AERO] (its Fig. 17 shows the J2 swing of r − 6371 km).
+        r_mean_m = float(self.info.get("mean_earth_radius_m", 6371e3))
+        fig, axes = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True)
+        lo, hi, swing = [], [], []
         for s in self.sat_ids:
             d = self.geodetic_of(s)
             k = decimate_indices(len(d["t"]))
-            ax.plot(self.tx(d["t"][k]), d["h"][k] / 1e3, label=s, **self.sty(s))
+            axes[0].plot(self.tx(d["t"][k]), d["h"][k] / 1e3, label=s, **self.sty(s))
             lo.append(np.min(d["h"]))
             hi.append(np.max(d["h"]))
-        ax.set_xlabel(self.time_label())
-        ax.set_ylabel("geodetic altitude (km)")
-        ax.set_title("Geodetic altitude above WGS-84")
-        ax.grid(True, alpha=0.5)
-        ax.ticklabel_format(axis="y", useOffset=False)
-        self.legend(ax, len(self.sat_ids))
+            rr = np.linalg.norm(self.sat[s]["r"], axis=1) - r_mean_m
+            swing.append(np.max(rr) - np.min(rr))
+            axes[1].plot(self.tx(self.sat[s]["t"][k]), rr[k] / 1e3, label=s, **self.sty(s))
+        axes[0].set_ylabel("geodetic altitude (km)")
+        axes[0].set_title("Geodetic altitude above WGS-84")
+        axes[1].set_ylabel("r − %.0f km (km)" % (r_mean_m / 1e3))
+        axes[1].set_title("Radius minus the mean Earth radius (peak to peak %.1f km)" % (max(swing) / 1e3))
+        for ax in axes:
+            ax.grid(True, alpha=0.5)
+            ax.ticklabel_format(axis="y", useOffset=False)
+        axes[1].set_xlabel(self.time_label())
+        self.legend(axes[0], len(self.sat_ids))
+        fig.tight_layout()
         self.save(fig, "altitude.png",
-                  "Geodetic altitude above the WGS-84 ellipsoid (%.1f to %.1f km over the run)."
-                  % (min(lo) / 1e3, max(hi) / 1e3))
+                  "Geodetic altitude above the WGS-84 ellipsoid (%.1f to %.1f km over the run), and the radius "
+                  "minus the mean Earth radius %.0f km, whose swing (%.1f km peak to peak) is the J2 effect "
+                  "[AERO] Fig. 17 shows." % (min(lo) / 1e3, max(hi) / 1e3, r_mean_m / 1e3, max(swing) / 1e3))
 
     # --- 3 orbital elements -----------------------------------------------------------------------------------
     def fig_orbital_elements(self):
@@ -775,15 +786,28 @@ class Report:
             axes[0].semilogy(t, r, label=s, **self.sty(s))
             if with_h:
                 axes[1].plot(t, hs[k] / 1e3, label=s, **self.sty(s))
+        # The constant density a formation controller assumes ([AERO]: 1e-11 kg/m³), when the run's density is
+        # near it: the figure shows how far the truth departs from it.
+        ref = float(self.info.get("reference_density_kg_m3", 1e-11))
+        pos = rho[rho > 0]
+        ref_note = ""
+        if pos.size and pos.min() / 3 < ref < pos.max() * 3:
+            axes[0].axhline(ref, color="k", linestyle="--", linewidth=1,
+                            label="%.3g kg/m³ (constant assumed by [AERO]'s controller)" % ref)
+            ref_note = "; the true density ranges from %.2f to %.2f times the constant %.3g kg/m³" % (
+                pos.min() / ref, pos.max() / ref, ref)
         lo, hi = axes[0].get_ylim()
         if lo > 0 and hi / lo < 1.5:          # nearly constant density: keep the log axis readable
             mid = math.sqrt(lo * hi)
             axes[0].set_ylim(mid / 1.25, mid * 1.25)
+        if lo > 0 and hi / lo < 100:          # less than two decades: label the minor ticks too
+            axes[0].yaxis.set_minor_formatter(matplotlib.ticker.LogFormatterSciNotation(
+                labelOnlyBase=False, minor_thresholds=(3, 3)))
         axes[0].set_ylabel("density ρ (kg/m³)")
         model = self._model_name("atmosphere_model")
         axes[0].set_title("Atmospheric density along the orbit" + (" (%s model)" % model if model else ""))
         axes[0].grid(True, which="both", alpha=0.4)
-        self.legend(axes[0], len(keys))
+        self.legend(axes[0], len(keys) + (1 if ref_note else 0))
         if with_h:
             axes[1].set_ylabel("density scale height H (km)")
             axes[1].set_title("Local density scale height H = −ρ / (dρ/dh)")
@@ -792,7 +816,8 @@ class Report:
         fig.tight_layout()
         self.save(fig, "density.png",
                   "Atmospheric density at each satellite (log scale)%s; drives the drag and the "
-                  "differential aerodynamic control." % (" and the local scale height" if with_h else ""))
+                  "differential aerodynamic control%s." % (" and the local scale height" if with_h else "",
+                                                           ref_note))
 
     def _model_name(self, col):
         if self.env_model is not None and self.env_model.has(col):
