@@ -18,3 +18,9 @@ target_compile_definitions(igrf_bench PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DI
 add_executable(gost_profile gost_profile.cpp)
 target_link_libraries(gost_profile PRIVATE cs_models)
 target_compile_definitions(gost_profile PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# environment_bench: the environment models' cost per satellite-step for 1, 16 and 64 satellites, against the
+# distributed run's cost per satellite-step (a measurement; docs/benchmark.md "Environment cost").
+add_executable(environment_bench environment_bench.cpp)
+target_link_libraries(environment_bench PRIVATE cs_models Threads::Threads)
+target_compile_definitions(environment_bench PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
