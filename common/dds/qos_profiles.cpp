@@ -34,7 +34,7 @@ fdds::DataWriterQos stream_writer_qos() {
   q.resource_limits().max_samples_per_instance = kStreamDepth;
   q.resource_limits().max_samples = 16 * kStreamDepth;
   q.resource_limits().allocated_samples = 16;
-  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
+  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 20000000);
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   no_data_sharing(q);
   return q;

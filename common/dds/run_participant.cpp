@@ -38,7 +38,7 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts) {
       // Shared memory only: no UDP socket at all; discovery goes through the SHM port (TOOLCHAIN.md §9).
       q.transport().use_builtin_transports = false;
       auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-      shm->segment_size(2 * 1024 * 1024);
+      shm->segment_size(8 * 1024 * 1024);
       if (opts.shm_port_queue_capacity > 0) shm->port_queue_capacity(opts.shm_port_queue_capacity);
       q.transport().user_transports.push_back(shm);
       break;

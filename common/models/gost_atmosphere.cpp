@@ -16,6 +16,7 @@
 #include "math/time_scales.h"
 #include "models/earth_shape.h"
 #include "models/sun_model.h"
+#include "models/data_table_text.h"
 
 namespace cs {
 namespace {
@@ -43,28 +44,9 @@ constexpr Correction kCorrections[] = {
     {1, "A6", 0, -1.0966e-13, -1.0966e-12},      // -1.0966e-13 makes A(d) ≈ 2000 by day 366
 };
 
-[[noreturn]] void fail(const std::string& path, int line, const std::string& what) {
-  throw std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string::size_type start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
+using data_table::fail;
+using data_table::split_csv;
+using data_table::trim;
 
 double parse_number(const std::string& cell, const std::string& path, int line) {
   char* end = nullptr;

@@ -1,6 +1,7 @@
 // F10.7 / F81 / Kp / Ap inputs of GOST R 25645.166-2004: constant or a daily CSV table; F81 with the weights
 // W_i = 1 + 0.5 i / 80 (data/gost_atmosphere/README.md); Ap from Kp by Table A.1 — MODELS.md §11.
 #include "models/space_weather.h"
+#include "models/data_table_text.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -20,28 +21,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* const kKp3hColumns[8] = {"kp3h_00", "kp3h_03", "kp3h_06", "kp3h_09",
                                      "kp3h_12", "kp3h_15", "kp3h_18", "kp3h_21"};
 
-[[noreturn]] void fail(const std::string& path, int line, const std::string& what) {
-  throw std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string::size_type start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
+using data_table::fail;
+using data_table::split_csv;
+using data_table::trim;
 
 // A finite number filling the whole cell, or a runtime_error naming the file, line and column.
 double parse_number(const std::string& cell, const std::string& path, int line, const std::string& column) {

@@ -3,6 +3,7 @@
 #include "run_tap.h"
 
 #include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -60,10 +61,18 @@ class RunTap::TopicReader : public fdds::DataReaderListener {
  public:
   TopicReader(RunTap& tap, std::string topic, int channel)
       : tap_(tap), topic_(std::move(topic)), channel_(channel) {}
+  // Takes in batches: Fast DDS 2.9's take_next_sample scans the reader's whole history on every call, which
+  // turned into a quadratic cost (the recorder at 100 % CPU, the run 5x slower at 16 satellites) whenever
+  // out-of-order samples waited there for a repair.
   void on_data_available(fdds::DataReader* r) override {
-    fdds::SampleInfo info;
-    while (r->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) tap_.on_sample_(channel_, sample_.bytes);
+    for (;;) {
+      fdds::LoanableSequence<dds::RawSample> data;
+      fdds::SampleInfoSeq infos;
+      if (r->take(data, infos, 1024) != ReturnCode_t::RETCODE_OK) return;
+      for (fdds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
+        if (infos[i].valid_data) tap_.on_sample_(channel_, data[i].bytes);
+      }
+      r->return_loan(data, infos);
     }
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
@@ -79,7 +88,6 @@ class RunTap::TopicReader : public fdds::DataReaderListener {
   RunTap& tap_;
   std::string topic_;
   int channel_;
-  dds::RawSample sample_;
 };
 
 RunTap::RunTap(const dds::ParticipantOptions& opts, const std::string& run_id, TopicCallback on_topic,

@@ -118,4 +118,13 @@ bool alive(pid_t pid) {
   return close != std::string::npos && line.size() > close + 2 && line[close + 2] != 'Z';
 }
 
+std::vector<pid_t> wait_for_children(pid_t launcher, std::size_t n) {
+  for (int i = 0; i < 200; ++i) {
+    auto c = children_of(launcher);
+    if (c.size() >= n) return c;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return children_of(launcher);
+}
+
 }  // namespace cs::test

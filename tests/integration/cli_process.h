@@ -28,6 +28,8 @@ nlohmann::json read_json(const std::string& path);
 std::string temp_dir(const std::string& name);
 
 std::vector<pid_t> children_of(pid_t parent);
+// Waits (at most 10 s) until the launcher has started n processes; returns its children.
+std::vector<pid_t> wait_for_children(pid_t launcher, std::size_t n);
 std::string process_name(pid_t pid);
 bool alive(pid_t pid);
 

@@ -16,16 +16,6 @@ namespace {
 
 const std::string kDefault = std::string(CS_SOURCE_DIR) + "/scenarios/default.yaml";
 
-// Waits until the launcher has started its processes; returns them.
-std::vector<pid_t> wait_for_children(pid_t launcher, std::size_t n) {
-  for (int i = 0; i < 200; ++i) {
-    auto c = children_of(launcher);
-    if (c.size() >= n) return c;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return children_of(launcher);
-}
-
 // Processes of a default-scenario run: 3 satellites, environment, supervisor, recorder.
 constexpr std::size_t kDefaultProcesses = 6;
 

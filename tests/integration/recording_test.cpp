@@ -61,15 +61,6 @@ std::map<std::string, std::uint64_t> contiguous_prefixes(const RecordingContent&
   return last;
 }
 
-std::vector<pid_t> wait_for_children(pid_t launcher, std::size_t n) {
-  for (int i = 0; i < 200; ++i) {
-    auto c = children_of(launcher);
-    if (c.size() >= n) return c;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return children_of(launcher);
-}
-
 TEST(Recording, CountsAreExactFor16SatellitesOverOneOrbit) {
   const std::string out = temp_dir("rec16");
   CliRun r = run_cli({"run", kSixteen, "--out", out, "--quiet", "--domain", "68"}, out + "/cli.log", 280);

@@ -2,6 +2,7 @@
 // every struct of idl/*.idl is filled with non-trivial values, serialized by its fastddsgen-generated type
 // (the PubSubType's serialize, plus big- and little-endian Cdr streams over poisoned buffers) and every
 // decoded field is compared. Also: errors, CSV layout, field units of every IDL field, decode speed.
+#include "generated_payload.h"
 #include "recording/cdr_decoder.h"
 
 #include <gtest/gtest.h>
@@ -148,14 +149,6 @@ void expect_same(const DecodedMessage& m, const Expected& exp) {
   }
 }
 
-// The generated PubSubType's serialize (what a DataWriter sends): encapsulation header included.
-template <typename PubSub, typename T>
-Bytes serialize_pubsub(T& v) {
-  PubSub type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&v)());
-  EXPECT_TRUE(type.serialize(&v, &payload));
-  return Bytes(payload.data, payload.data + payload.length);
-}
 
 // A Cdr stream of the given endianness over a buffer full of 0xA5: padding is whatever was there.
 template <typename T>

@@ -12,6 +12,7 @@
 #include "RelativeStatePubSubTypes.h"
 #include "SatelliteStatePubSubTypes.h"
 #include "embedded_idl.h"
+#include "generated_payload.h"
 #include "recording/csv_export.h"
 #include "recording/key_hash.h"
 #include "recording/mcap_writer.h"
@@ -25,10 +26,7 @@ using Bytes = std::vector<std::uint8_t>;
 
 template <typename PubSub, typename T>
 Bytes serialize(T& v) {
-  PubSub ps;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(ps.getSerializedSizeProvider(&v)());
-  EXPECT_TRUE(ps.serialize(&v, &payload));
-  return Bytes(payload.data, payload.data + payload.length);
+  return serialize_pubsub<PubSub>(v);
 }
 
 template <typename PubSub, typename T>
