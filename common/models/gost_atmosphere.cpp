@@ -14,9 +14,9 @@
 #include <stdexcept>
 
 #include "math/time_scales.h"
+#include "models/data_table_text.h"
 #include "models/earth_shape.h"
 #include "models/sun_model.h"
-#include "models/data_table_text.h"
 
 namespace cs {
 namespace {

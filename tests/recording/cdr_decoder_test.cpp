@@ -2,8 +2,8 @@
 // every struct of idl/*.idl is filled with non-trivial values, serialized by its fastddsgen-generated type
 // (the PubSubType's serialize, plus big- and little-endian Cdr streams over poisoned buffers) and every
 // decoded field is compared. Also: errors, CSV layout, field units of every IDL field, decode speed.
-#include "generated_payload.h"
 #include "recording/cdr_decoder.h"
+#include "generated_payload.h"
 
 #include <gtest/gtest.h>
 
@@ -148,7 +148,6 @@ void expect_same(const DecodedMessage& m, const Expected& exp) {
     EXPECT_EQ(a.enum_value, b.enum_value);
   }
 }
-
 
 // A Cdr stream of the given endianness over a buffer full of 0xA5: padding is whatever was there.
 template <typename T>
