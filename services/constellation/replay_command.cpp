@@ -1,16 +1,20 @@
 // `constellation replay FILE`: republishes a recording onto a DDS domain with the pass-through type, each
 // topic under its recorded type name and keyed-ness, at simulated-time pace (--rate) or stepwise (--step),
 // so that another tool (a viewer, a ground-segment prototype) can watch a past run as if it were live.
+#include <algorithm>
 #include <chrono>
 #include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <thread>
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 
 #include "dds/qos_profiles.h"
 #include "dds/raw_payload_type.h"
 #include "dds/run_participant.h"
+#include "dds/service_node.h"
 #include "dds/topic_names.h"
 #include "recording/key_hash.h"
 #include "recording/recording_file.h"
@@ -99,6 +103,22 @@ int replay_command(const RecordingCommandOptions& o) {
                 : o.rate > 0 ? "at " + std::to_string(o.rate) + "x"
                              : "as fast as possible")
             << std::endl;
+  // Waits: for readers on the writers' matching (a WaitSet); for the pace on a guard that is never
+  // triggered, with a timeout.
+  fdds::WaitSet match_waitset, pace_waitset;
+  fdds::GuardCondition pace;
+  pace_waitset.attach_condition(pace);
+  for (auto& [id, c] : channels) {
+    auto& cond = c.writer->get_statuscondition();
+    cond.set_enabled_statuses(fdds::StatusMask::publication_matched());
+    match_waitset.attach_condition(cond);
+  }
+  auto wait_until = [&](Clock::time_point t) {
+    while (Clock::now() < t) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(t - Clock::now());
+      dds::wait_on(pace_waitset, std::max(left, std::chrono::milliseconds(1)));
+    }
+  };
   if (o.wait_readers_s > 0) {
     const auto deadline = Clock::now() + std::chrono::seconds(o.wait_readers_s);
     bool matched = false;
@@ -108,7 +128,10 @@ int replay_command(const RecordingCommandOptions& o) {
         c.writer->get_publication_matched_status(pm);
         matched = matched || pm.current_count > 0;
       }
-      if (!matched) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (!matched) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+        dds::wait_on(match_waitset, std::max(left, std::chrono::milliseconds(1)));
+      }
     }
     if (!matched)
       std::cerr << "constellation: no reader after " << o.wait_readers_s << " s; replaying anyway"
@@ -136,8 +159,8 @@ int replay_command(const RecordingCommandOptions& o) {
           current_ns = m.log_time_ns;
           if (o.rate > 0) {
             const double sim_s = static_cast<double>(current_ns - first_ns) * 1e-9;
-            std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
-                                                      std::chrono::duration<double>(sim_s / o.rate)));
+            wait_until(start + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(sim_s / o.rate)));
           }
         }
         sample.bytes.assign(m.data, m.data + m.size);
