@@ -38,3 +38,7 @@ file(GLOB CS_RECORDING_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/recordi
 add_library(cs_recording STATIC ${CS_RECORDING_SRC})
 target_include_directories(cs_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cs_recording PUBLIC cs_digest PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB)
+
+file(GLOB CS_CONTROL_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cpp)
+add_library(cs_control STATIC ${CS_CONTROL_SRC})
+target_link_libraries(cs_control PUBLIC cs_math)

@@ -13,6 +13,7 @@ endfunction()
 
 add_subdirectory(math)
 add_subdirectory(models)
+add_subdirectory(control)
 add_subdirectory(digest)
 add_subdirectory(scenario)
 add_subdirectory(sim)

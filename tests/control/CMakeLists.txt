@@ -1,0 +1,1 @@
+cs_unit_test(control_tests cs_control)
