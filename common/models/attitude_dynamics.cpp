@@ -1,0 +1,176 @@
+// Attitude dynamics with wheels — [WHEELS] eq. 2 (Λ̇ = ½ Λ ∘ ω), eq. 3 without flexible modes; MODELS.md §8.
+#include "models/attitude_dynamics.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace cs {
+
+Vec3 gravity_gradient_torque_Nm(const Mat3& inertia_body_kgm2, const Vec3& r_body_m, double mu_m3_s2) {
+  const double r = r_body_m.norm();
+  if (!(r > 0)) return Vec3::Zero();
+  return 3 * mu_m3_s2 / std::pow(r, 5) * r_body_m.cross(inertia_body_kgm2 * r_body_m);
+}
+
+Vec3 magnetorquer_torque_Nm(const Vec3& dipole_body_Am2, const Vec3& b_body_T) {
+  return dipole_body_Am2.cross(b_body_T);
+}
+
+AttitudeDynamics::AttitudeDynamics(const Mat3& inertia_body_kgm2, WheelCluster wheels, double mu_m3_s2)
+    : inertia_(inertia_body_kgm2), wheels_(std::move(wheels)), mu_(mu_m3_s2) {
+  if (!inertia_.allFinite() || (inertia_ - inertia_.transpose()).norm() > 1e-12 * inertia_.norm())
+    throw std::invalid_argument("AttitudeDynamics: inertia must be finite and symmetric");
+  const WheelAxes a = wheels_.axes_body();
+  Mat3 platform = inertia_;
+  for (int p = 0; p < wheels_.size(); ++p)
+    platform -= wheels_.wheel(p).rotor_inertia_kgm2 * a.col(p) * a.col(p).transpose();
+  Eigen::LLT<Mat3> llt(platform);
+  if (llt.info() != Eigen::Success || platform.eigenvalues().real().minCoeff() <= 0)
+    throw std::invalid_argument("AttitudeDynamics: J - sum J_r a a^T must be positive definite");
+}
+
+Eigen::VectorXd AttitudeDynamics::to_vector(const AttitudeState& s) const {
+  if (s.wheel_speed_rad_s.size() != wheels_.size())
+    throw std::invalid_argument("AttitudeDynamics: state has " + std::to_string(s.wheel_speed_rad_s.size()) +
+                                " wheel speeds for " + std::to_string(wheels_.size()) + " wheels");
+  Eigen::VectorXd y(state_size());
+  y << s.q_body_to_eci.w(), s.q_body_to_eci.x(), s.q_body_to_eci.y(), s.q_body_to_eci.z(), s.omega_body_rad_s,
+      s.wheel_speed_rad_s;
+  return y;
+}
+
+AttitudeState AttitudeDynamics::from_vector(const Eigen::VectorXd& y) const {
+  if (y.size() != state_size()) throw std::invalid_argument("AttitudeDynamics: wrong state vector size");
+  AttitudeState s;
+  s.q_body_to_eci = Quat(y[0], y[1], y[2], y[3]);
+  s.omega_body_rad_s = y.segment<3>(4);
+  s.wheel_speed_rad_s = y.tail(wheels_.size());
+  return s;
+}
+
+Eigen::VectorXd AttitudeDynamics::derivative(double t_s, const Eigen::VectorXd& y,
+                                             const AttitudeInputs& in) const {
+  if (y.size() != state_size()) throw std::invalid_argument("AttitudeDynamics: wrong state vector size");
+  const int n = wheels_.size();
+  const double qw = y[0];
+  const Vec3 qv = y.segment<3>(1);
+  const Vec3 w = y.segment<3>(4);
+  const Eigen::VectorXd speed = y.tail(n);
+
+  Eigen::VectorXd dy(state_size());
+  // Λ̇ = ½ Λ ∘ (0, ω)
+  dy[0] = -0.5 * qv.dot(w);
+  dy.segment<3>(1) = 0.5 * (qw * w + qv.cross(w));
+
+  const Mat3 r_eci_from_body = Quat(qw, qv.x(), qv.y(), qv.z()).normalized().toRotationMatrix();
+  Vec3 torque = in.disturbance_body_Nm - w.cross(inertia_ * w + wheels_.momentum_body_Nms(speed));
+  torque += magnetorquer_torque_Nm(in.dipole_body_Am2, r_eci_from_body.transpose() * in.b_field_eci_T);
+  if (in.position_eci_m)
+    torque += gravity_gradient_torque_Nm(inertia_, r_eci_from_body.transpose() * in.position_eci_m(t_s), mu_);
+
+  const Eigen::VectorXd cmd =
+      in.wheel_torque_command_Nm.size() == 0 ? Eigen::VectorXd::Zero(n) : in.wheel_torque_command_Nm;
+  const Eigen::VectorXd net = wheels_.motor_torque_Nm(cmd, speed) - wheels_.friction_torque_Nm(speed);
+
+  std::vector<int> free;
+  for (int p = 0; p < n; ++p)
+    if (!wheels_.health(p).stuck) free.push_back(p);
+  const int k = static_cast<int>(free.size());
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(3 + k, 3 + k);
+  Eigen::VectorXd rhs(3 + k);
+  m.topLeftCorner<3, 3>() = inertia_;
+  rhs.head<3>() = torque;
+  for (int j = 0; j < k; ++j) {
+    const WheelProperties& wp = wheels_.wheel(free[j]);
+    const Vec3 d = wp.rotor_inertia_kgm2 * wp.axis_body;
+    m.block<3, 1>(0, 3 + j) = d;
+    m.block<1, 3>(3 + j, 0) = d.transpose();
+    m(3 + j, 3 + j) = wp.rotor_inertia_kgm2;
+    rhs[3 + j] = net[free[j]];
+  }
+  const Eigen::VectorXd x = m.ldlt().solve(rhs);
+  dy.segment<3>(4) = x.head<3>();
+  dy.tail(n).setZero();
+  for (int j = 0; j < k; ++j) dy[7 + free[j]] = x[3 + j];
+  return dy;
+}
+
+Vec3 AttitudeDynamics::angular_momentum_body_Nms(const AttitudeState& s) const {
+  return inertia_ * s.omega_body_rad_s + wheels_.momentum_body_Nms(s.wheel_speed_rad_s);
+}
+
+Vec3 AttitudeDynamics::angular_momentum_eci_Nms(const AttitudeState& s) const {
+  return s.q_body_to_eci.normalized().toRotationMatrix() * angular_momentum_body_Nms(s);
+}
+
+double AttitudeDynamics::kinetic_energy_J(const AttitudeState& s) const {
+  const Vec3& w = s.omega_body_rad_s;
+  double e = 0.5 * w.dot(inertia_ * w);
+  for (int p = 0; p < wheels_.size(); ++p) {
+    const double jr = wheels_.wheel(p).rotor_inertia_kgm2, om = s.wheel_speed_rad_s[p];
+    e += jr * wheels_.wheel(p).axis_body.dot(w) * om + 0.5 * jr * om * om;
+  }
+  return e;
+}
+
+void AttitudeDynamics::lock_stuck_wheels(AttitudeState& s) const {
+  Vec3 released = Vec3::Zero();
+  for (int p = 0; p < wheels_.size(); ++p) {
+    if (!wheels_.health(p).stuck || s.wheel_speed_rad_s[p] == 0) continue;
+    released += wheels_.wheel(p).axis_body * wheels_.wheel(p).rotor_inertia_kgm2 * s.wheel_speed_rad_s[p];
+    s.wheel_speed_rad_s[p] = 0;
+  }
+  s.omega_body_rad_s += inertia_.ldlt().solve(released);
+}
+
+AttitudePropagator::AttitudePropagator(AttitudeDynamics dynamics, double t0_s, const AttitudeState& s0,
+                                       double max_step_s)
+    : dynamics_(std::move(dynamics)), t_(t0_s), state_(s0), max_step_(max_step_s) {
+  const WheelModelSettings& ws = dynamics_.wheels().settings();
+  if (!(max_step_ > 0) || (dynamics_.wheels().size() > 0 &&
+                           (max_step_ > ws.friction_smoothing_time_s || max_step_ > ws.saturation_time_s)))
+    throw std::invalid_argument(
+        "AttitudePropagator: max_step_s must be > 0 and <= the wheels' smoothing times");
+  reset(t0_s, s0);
+}
+
+void AttitudePropagator::reset(double t_s, const AttitudeState& s) {
+  dynamics_.to_vector(s);  // validates the size
+  t_ = t_s;
+  state_ = s;
+  state_.q_body_to_eci.normalize();
+  dynamics_.lock_stuck_wheels(state_);
+}
+
+std::string AttitudePropagator::apply_wheel_failure(int wheel_index_1based, WheelFailureMode mode,
+                                                    double magnitude) {
+  std::string err = dynamics_.wheels().apply_failure(wheel_index_1based, mode, magnitude);
+  if (err.empty()) dynamics_.lock_stuck_wheels(state_);
+  return err;
+}
+
+void AttitudePropagator::advance_to(double t_s, const AttitudeInputs& in) {
+  const double span = t_s - t_;
+  if (span < 0) throw std::invalid_argument("AttitudePropagator: cannot integrate backwards");
+  if (span == 0) return;
+  const long n = static_cast<long>(std::ceil(span / max_step_ * (1 - 1e-12)));
+  const double h = span / static_cast<double>(n);
+  Eigen::VectorXd y = dynamics_.to_vector(state_);
+  const double t0 = t_;
+  for (long i = 0; i < n; ++i) {
+    const double t = t0 + h * static_cast<double>(i);
+    const Eigen::VectorXd k1 = dynamics_.derivative(t, y, in);
+    const Eigen::VectorXd k2 = dynamics_.derivative(t + h / 2, y + h / 2 * k1, in);
+    const Eigen::VectorXd k3 = dynamics_.derivative(t + h / 2, y + h / 2 * k2, in);
+    const Eigen::VectorXd k4 = dynamics_.derivative(t + h, y + h * k3, in);
+    y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    y.head<4>().normalize();
+    ++steps_;
+  }
+  t_ = t_s;
+  state_ = dynamics_.from_vector(y);
+}
+
+}  // namespace cs
