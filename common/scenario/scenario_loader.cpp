@@ -2,6 +2,7 @@
 #include "scenario/scenario_loader.h"
 
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cerrno>
@@ -75,6 +76,52 @@ bool valid_id(const std::string& id) {
 
 Vec3 vec3(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
 
+// A 3-vector written as 3 numbers, or as one number for all three axes.
+Vec3 vec3_or_number(const Value& v, const Range& range = Range::any()) {
+  if (v.node().IsSequence()) return vec3(v.numbers(3, range));
+  return Vec3::Constant(v.number(range));
+}
+
+// A per-wheel value: one number for every wheel or a list of one number per wheel. `at` says where each was
+// written (the list item, or the one number), for the cross-checks.
+struct PerWheel {
+  std::vector<double> x;
+  std::vector<Value> at;
+};
+
+PerWheel per_wheel(const Value& v, std::size_t n, const Range& range) {
+  PerWheel out;
+  if (v.node().IsSequence()) {
+    if (v.node().size() != n) {
+      v.fail("expected one number for all wheels or a list of " + std::to_string(n) +
+             " numbers (one per wheel), got " + v.found());
+    }
+    for (const Value& item : v.list()) {
+      out.x.push_back(item.number(range));
+      out.at.push_back(item);
+    }
+    return out;
+  }
+  const double x = v.number(range);
+  out.x.assign(n, x);
+  out.at.assign(n, v);
+  return out;
+}
+
+const std::vector<std::string> kAttitudeHardwareKeys = {"inertia_kg_m2", "wheels", "magnetorquers", "sensors",
+                                                        "adcs"};
+const std::vector<std::string> kAdcsKeys = {"period_s",     "magnetic_period_s", "distribution",
+                                            "attitude_law", "friction_observer", "unloading",
+                                            "guidance",     "failure_detection"};
+const std::vector<std::string> kWheelLayoutNames = {"ge-pyramid", "nasa-3-plus-1", "custom"};
+const std::vector<std::string> kGuidanceModeNames = {"nadir", "inertial-hold", "scan"};
+const std::vector<std::string> kFailureModeNames = {"off", "stuck", "friction", "torque-limit", "recover"};
+const WheelFailureMode kFailureModes[] = {
+    WheelFailureMode::kOff, WheelFailureMode::kStuck, WheelFailureMode::kFrictionIncrease,
+    WheelFailureMode::kTorqueLimitReduction, WheelFailureMode::kRecover};
+constexpr double kSymmetryTolerance = 1e-9;  // |J_ij − J_ji| relative to max |J|
+constexpr double kRankTolerance = 1e-9;      // smallest / largest eigenvalue of A Aᵀ (unit axes) for rank 3
+
 // Where each satellite's orbit was written, for the cross-checks that run after all satellites are read.
 struct SatelliteSource {
   std::string path;            // satellites[i]
@@ -110,7 +157,7 @@ class Loader {
  private:
   void read_root(const Value& root) {
     const Map m = root.map({"name", "epoch", "step_s", "duration_s", "constants", "environment", "integrator",
-                            "run", "recording", "satellites"});
+                            "run", "recording", "failures", "satellites"});
     sc_.source_path = file_;
     sc_.name = m.require("name").string();
 
@@ -135,6 +182,7 @@ class Loader {
     sc_.environment.earth.angle_at_epoch_rad = gmst_rad(sc_.epoch_jd_utc);
 
     read_satellites(m.require("satellites"));
+    if (const auto v = m.get("failures")) read_failures(*v);
   }
 
   void read_constants(const Value& v) {
@@ -300,7 +348,9 @@ class Loader {
   }
 
   SatelliteSpec read_satellite(const Value& v, SatelliteSource& src) {
-    const Map m = v.map({"id", "mass_kg", "aero", "attitude", "orbit"});
+    std::vector<std::string> keys{"id", "mass_kg", "aero", "attitude", "orbit"};
+    keys.insert(keys.end(), kAttitudeHardwareKeys.begin(), kAttitudeHardwareKeys.end());
+    const Map m = v.map(keys);
     SatelliteSpec sat;
     src.id = m.require("id");
     sat.id = src.id->string();
@@ -311,6 +361,7 @@ class Loader {
     if (const auto x = m.get("aero")) read_aero(*x, sat.aero);
     if (const auto x = m.get("attitude")) sat.q_body_to_lvlh = read_attitude(*x);
     read_orbit(m.require("orbit"), sat.orbit, src);
+    read_attitude_hardware(m, sat);
     return sat;
   }
 
@@ -415,6 +466,424 @@ class Loader {
     }
   }
 
+  // ---- Attitude hardware and ADCS (docs/scenario-reference.md "Attitude hardware and ADCS")
+  // -------------------
+  void read_attitude_hardware(const Map& m, SatelliteSpec& sat) {
+    if (const auto x = m.get("inertia_kg_m2")) sat.inertia_kg_m2 = read_inertia(*x);
+    for (const char* key : {"wheels", "magnetorquers", "adcs"}) {
+      if (m.has(key) && !sat.inertia_kg_m2) {
+        m.fail_at_key(key,
+                      "needs inertia_kg_m2 (the body inertia of the attitude dynamics) in this satellite");
+      }
+    }
+    if (const auto x = m.get("wheels")) {
+      sat.wheels = read_wheels(*x);
+      check_inertia_with_rotors(*m.get("inertia_kg_m2"), *sat.inertia_kg_m2, *sat.wheels);
+    }
+    if (const auto x = m.get("magnetorquers")) {
+      const Map mm = x->map({"max_dipole_Am2"});
+      MagnetorquersSpec t;
+      if (const auto d = mm.get("max_dipole_Am2")) t.max_dipole_Am2 = d->number(Range::positive());
+      sat.magnetorquers = t;
+    }
+    std::optional<Value> star_period, wheel_period;
+    if (const auto x = m.get("sensors")) read_sensors(*x, sat.sensors, star_period, wheel_period);
+    if (const auto x = m.get("adcs")) {
+      if (!sat.wheels) {
+        m.fail_at_key("adcs", "needs wheels: the ADCS controls the attitude with a reaction-wheel cluster");
+      }
+      sat.adcs = read_adcs(*x, sat);
+      const Map am = x->map(kAdcsKeys);
+      // The sensors must sample at least once per control period T_u (MODELS.md §8: T_u >> T_q).
+      const std::pair<const std::optional<Value>*, double> periods[] = {
+          {&star_period, sat.sensors.star_tracker_period_s},
+          {&wheel_period, sat.sensors.wheel_speed_period_s}};
+      for (const auto& [where, period] : periods) {
+        if (period <= sat.adcs->period_s * (1 + kMultipleTolerance)) continue;
+        const std::string what =
+            "a sensor period of " + format_number(period) +
+            " s is longer than the control period adcs.period_s = " + format_number(sat.adcs->period_s) +
+            " s; sensors must sample at least once per T_u";
+        if (*where) (*where)->fail(what);
+        if (const auto p = am.get("period_s")) p->fail(what);
+        m.fail_at_key("adcs", what);
+      }
+    }
+  }
+
+  // [Jxx, Jyy, Jzz] or a 3×3 list of rows; symmetric, positive definite, principal moments of a rigid body.
+  static Mat3 read_inertia(const Value& v) {
+    const YAML::Node& n = v.node();
+    Mat3 j = Mat3::Zero();
+    if (n.IsSequence() && n.size() == 3 && n[0].IsSequence()) {
+      const std::vector<Value> rows = v.list();
+      for (int i = 0; i < 3; ++i) j.row(i) = vec3(rows[static_cast<std::size_t>(i)].numbers(3)).transpose();
+      const double scale = j.cwiseAbs().maxCoeff();
+      for (int r = 0; r < 3; ++r) {
+        for (int c = r + 1; c < 3; ++c) {
+          if (std::abs(j(r, c) - j(c, r)) > kSymmetryTolerance * scale) {
+            v.fail("an inertia matrix must be symmetric: row " + std::to_string(r + 1) + ", column " +
+                   std::to_string(c + 1) + " is " + format_number(j(r, c)) + " but row " +
+                   std::to_string(c + 1) + ", column " + std::to_string(r + 1) + " is " +
+                   format_number(j(c, r)));
+          }
+        }
+      }
+      j = 0.5 * (j + j.transpose()).eval();
+    } else if (n.IsSequence() && n.size() == 3) {
+      j = vec3(v.numbers(3, Range::positive())).asDiagonal();
+    } else {
+      v.fail(
+          "expected the principal moments [Jxx, Jyy, Jzz] or a 3x3 list of rows [[Jxx, Jxy, Jxz], ...], "
+          "got " +
+          v.found());
+    }
+    const Vec3 l = Eigen::SelfAdjointEigenSolver<Mat3>(j).eigenvalues();  // ascending
+    const std::string moments =
+        "principal moments " + format_number(l[0]) + ", " + format_number(l[1]) + ", " + format_number(l[2]);
+    if (!(l[0] > 0)) v.fail("an inertia matrix must be positive definite; its " + moments + " kg m^2");
+    if (l[2] > (l[0] + l[1]) * (1 + kSymmetryTolerance)) {
+      v.fail("not the inertia of a rigid body: its " + moments +
+             " kg m^2 break the triangle inequality (the largest must not exceed the sum of the other two)");
+    }
+    return j;
+  }
+
+  static void check_inertia_with_rotors(const Value& at, const Mat3& j, const WheelsSpec& w) {
+    Mat3 body = j;
+    for (const WheelProperties& p : w.wheels)
+      body -= p.rotor_inertia_kgm2 * p.axis_body * p.axis_body.transpose();
+    const double smallest = Eigen::SelfAdjointEigenSolver<Mat3>(body).eigenvalues()[0];
+    if (!(smallest > 0)) {
+      at.fail(
+          "J - sum J_r a a^T (the inertia without the rotors' spin inertia) is not positive definite "
+          "(smallest eigenvalue " +
+          format_number(smallest) +
+          " kg m^2): the wheels' rotor_inertia_kg_m2 is too large for this inertia");
+    }
+  }
+
+  WheelsSpec read_wheels(const Value& v) {
+    const Map m =
+        v.map({"layout", "gamma_deg", "axes_body", "rotor_inertia_kg_m2", "max_torque_Nm", "max_momentum_Nms",
+               "dry_friction_Nm", "viscous_friction_Nms", "initial_speed_rad_s"});
+    WheelsSpec w;
+    std::size_t layout = 0;
+    if (const auto x = m.get("layout")) layout = x->choice(kWheelLayoutNames);
+    w.layout = static_cast<WheelLayout>(layout);
+    const std::string layout_here =
+        "the layout here is '" + kWheelLayoutNames[layout] + "'" + (m.has("layout") ? "" : " (the default)");
+    if (const auto x = m.get("gamma_deg")) {
+      if (w.layout != WheelLayout::kGePyramid) x->fail("only used by layout 'ge-pyramid'; " + layout_here);
+      w.gamma_rad = x->number({0, 90, true, true}) * kDeg;
+    }
+    WheelAxes axes;
+    switch (w.layout) {
+      case WheelLayout::kGePyramid:
+        axes = WheelCluster::ge_pyramid(w.gamma_rad).axes_body();
+        break;
+      case WheelLayout::kNasa3Plus1:
+        axes = WheelCluster::nasa_3_plus_1().axes_body();
+        break;
+      case WheelLayout::kCustom:
+        break;
+    }
+    if (w.layout == WheelLayout::kCustom) {
+      const Value list = m.require("axes_body");
+      const std::vector<Value> items = list.list();
+      if (items.size() < 3) {
+        list.fail("expected at least 3 wheel axes (3 numbers each), got " + list.found());
+      }
+      axes.resize(3, static_cast<Eigen::Index>(items.size()));
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        const Vec3 a = vec3(items[i].numbers(3));
+        if (!(a.norm() > 0)) items[i].fail("a wheel axis must be a non-zero vector, got [0, 0, 0]");
+        axes.col(static_cast<Eigen::Index>(i)) = a.normalized();
+      }
+      const Mat3 gram = axes * axes.transpose();
+      const Vec3 l = Eigen::SelfAdjointEigenSolver<Mat3>(gram).eigenvalues();
+      if (!(l[0] > kRankTolerance * l[2])) {
+        const int rank = l[1] > kRankTolerance * l[2] ? 2 : 1;
+        list.fail("the wheel axes span only a " + std::string(rank == 2 ? "plane" : "line") + " (rank " +
+                  std::to_string(rank) + "); they must span all three body axes (rank 3)");
+      }
+    } else if (const auto x = m.get("axes_body")) {
+      x->fail("only used by layout 'custom'; " + layout_here);
+    }
+    const std::size_t n = static_cast<std::size_t>(axes.cols());
+    const WheelProperties nominal;
+    const auto read = [&](const char* key, double fallback, const Range& range) {
+      if (const auto x = m.get(key)) return per_wheel(*x, n, range);
+      return PerWheel{std::vector<double>(n, fallback), std::vector<Value>(n, v)};
+    };
+    const PerWheel rotor = read("rotor_inertia_kg_m2", nominal.rotor_inertia_kgm2, Range::positive());
+    const PerWheel torque = read("max_torque_Nm", nominal.max_torque_Nm, Range::positive());
+    const PerWheel momentum = read("max_momentum_Nms", nominal.max_momentum_Nms, Range::positive());
+    const PerWheel dry = read("dry_friction_Nm", nominal.dry_friction_Nm, Range::at_least(0));
+    const PerWheel viscous = read("viscous_friction_Nms", nominal.viscous_friction_Nms, Range::at_least(0));
+    const PerWheel speed = read("initial_speed_rad_s", 0.0, Range::any());
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string wheel = "wheel " + std::to_string(i + 1) + ": ";
+      if (!(dry.x[i] < torque.x[i])) {
+        dry.at[i].fail(wheel + "dry friction " + format_number(dry.x[i]) +
+                       " N m is not below max_torque_Nm = " + format_number(torque.x[i]) +
+                       " N m (the motor could not overcome it)");
+      }
+      const double h = rotor.x[i] * std::abs(speed.x[i]);
+      if (h > momentum.x[i]) {
+        speed.at[i].fail(wheel + "|J_r Omega| = " + format_number(h) +
+                         " N m s exceeds max_momentum_Nms = " + format_number(momentum.x[i]) + " N m s");
+      }
+      WheelProperties p;
+      p.axis_body = axes.col(static_cast<Eigen::Index>(i));
+      p.rotor_inertia_kgm2 = rotor.x[i];
+      p.max_torque_Nm = torque.x[i];
+      p.max_momentum_Nms = momentum.x[i];
+      p.dry_friction_Nm = dry.x[i];
+      p.viscous_friction_Nms = viscous.x[i];
+      w.wheels.push_back(p);
+    }
+    w.initial_speed_rad_s = speed.x;
+    return w;
+  }
+
+  static void read_sensors(const Value& v, SensorsSpec& s, std::optional<Value>& star_period,
+                           std::optional<Value>& wheel_period) {
+    const Map m = v.map({"star_tracker", "gyro", "wheel_speed", "magnetometer"});
+    if (const auto x = m.get("star_tracker")) {
+      const Map sm = x->map({"period_s", "noise_rad", "bias_rad"});
+      if ((star_period = sm.get("period_s")))
+        s.star_tracker_period_s = star_period->number(Range::positive());
+      if (const auto y = sm.get("noise_rad")) s.star_tracker_noise_rad = y->number(Range::at_least(0));
+      if (const auto y = sm.get("bias_rad")) s.star_tracker_bias_rad = vec3_or_number(*y);
+    }
+    if (const auto x = m.get("gyro")) {
+      const Map gm = x->map({"noise_rad_s", "bias_rad_s"});
+      if (const auto y = gm.get("noise_rad_s")) s.gyro_noise_rad_s = y->number(Range::at_least(0));
+      if (const auto y = gm.get("bias_rad_s")) s.gyro_bias_rad_s = vec3_or_number(*y);
+    }
+    if (const auto x = m.get("wheel_speed")) {
+      const Map wm = x->map({"period_s", "noise_rad_s"});
+      if ((wheel_period = wm.get("period_s")))
+        s.wheel_speed_period_s = wheel_period->number(Range::positive());
+      if (const auto y = wm.get("noise_rad_s")) s.wheel_speed_noise_rad_s = y->number(Range::at_least(0));
+    }
+    if (const auto x = m.get("magnetometer")) {
+      const Map mm = x->map({"noise_T"});
+      if (const auto y = mm.get("noise_T")) s.magnetometer_noise_T = y->number(Range::at_least(0));
+    }
+  }
+
+  AdcsSpec read_adcs(const Value& v, const SatelliteSpec& sat) {
+    const Map m = v.map(kAdcsKeys);
+    AdcsSpec a;
+    if (const auto x = m.get("period_s")) a.period_s = x->number(Range::positive());
+    a.magnetic_period_s = a.period_s;
+    if (const auto x = m.get("magnetic_period_s")) {
+      a.magnetic_period_s = x->number(Range::positive());
+      const double k = std::round(a.magnetic_period_s / a.period_s);
+      if (!(k >= 1) ||
+          std::abs(a.magnetic_period_s - k * a.period_s) > kMultipleTolerance * a.magnetic_period_s) {
+        char periods[32];
+        std::snprintf(periods, sizeof periods, "%.10g", a.magnetic_period_s / a.period_s);
+        x->fail("must be a whole multiple (>= 1) of period_s = " + format_number(a.period_s) +
+                " s (T_u^m >= T_u), got " + format_number(a.magnetic_period_s) + " s = " + periods +
+                " periods");
+      }
+    }
+    if (const auto x = m.get("distribution")) {
+      const Map dm = x->map({"rho", "phi_rho_1_s", "mu_rho_1_s"});
+      if (const auto y = dm.get("rho")) a.distribution.rho = y->number({0, 1, true, true});
+      if (const auto y = dm.get("phi_rho_1_s")) a.distribution.phi_rho_1_s = y->number(Range::positive());
+      if (const auto y = dm.get("mu_rho_1_s")) a.distribution.mu_rho_1_s = y->number(Range::positive());
+    }
+    if (const auto x = m.get("attitude_law")) {
+      const Map lm = x->map({"b", "c", "k_1_s2", "p", "filter_time_constant_s", "rate_damping_1_s"});
+      AttitudeLawSpec& g = a.attitude_law;
+      if (const auto y = lm.get("b")) g.b = vec3_or_number(*y, Range::closed(0, 1));
+      if (const auto y = lm.get("c")) g.c = vec3_or_number(*y);
+      if (const auto y = lm.get("k_1_s2")) g.k_1_s2 = vec3_or_number(*y, Range::at_least(0));
+      if (const auto y = lm.get("p")) g.p = vec3_or_number(*y);
+      if (const auto y = lm.get("filter_time_constant_s"))
+        g.filter_time_constant_s = y->number(Range::at_least(0));
+      if (const auto y = lm.get("rate_damping_1_s"))
+        g.rate_damping_1_s = vec3_or_number(*y, Range::at_least(0));
+    }
+    read_friction_observer(m.get("friction_observer"), sat.sensors.wheel_speed_period_s, a.friction_observer);
+    if (!sat.magnetorquers) a.dump_impulse_Nms = 0;
+    if (const auto x = m.get("unloading")) {
+      const Map um = x->map({"dump_impulse_Nms"});
+      if (const auto y = um.get("dump_impulse_Nms")) {
+        a.dump_impulse_Nms = y->number(Range::at_least(0));
+        if (a.dump_impulse_Nms > 0 && !sat.magnetorquers) {
+          y->fail("magnetic unloading needs magnetorquers in this satellite (or dump_impulse_Nms: 0)");
+        }
+      }
+    }
+    if (const auto x = m.get("guidance")) read_guidance(*x, a.guidance);
+    if (const auto x = m.get("failure_detection")) {
+      a.failure_detection = static_cast<FailureDetection>(x->choice({"command-only", "observer"}));
+    }
+    return a;
+  }
+
+  // {time_constant_s} (critically damped, MODELS.md §9) or {g1, g2_1_s}; the error dynamics must be stable.
+  static void read_friction_observer(const std::optional<Value>& v, double period_s,
+                                     FrictionObserverSpec& f) {
+    const auto critically_damped = [&](double tau) {
+      const double lambda = std::exp(-period_s / tau);
+      f.time_constant_s = tau;
+      f.g1 = 2 * (1 - lambda);
+      f.g2_1_s = -(1 - lambda) * (1 - lambda) / period_s;
+    };
+    if (!v) {
+      critically_damped(f.time_constant_s);
+      return;
+    }
+    const Map m = v->map({"time_constant_s", "g1", "g2_1_s"});
+    const std::vector<std::string> given = m.present({"time_constant_s", "g1", "g2_1_s"});
+    if (m.has("time_constant_s") && given.size() > 1) {
+      m.fail_at_key(given[1], "give either time_constant_s or the gains g1 and g2_1_s, not both ('" +
+                                  given[0] + "' is already given)");
+    }
+    if (const auto x = m.get("time_constant_s")) {
+      critically_damped(x->number(Range::positive()));
+      return;
+    }
+    if (given.empty()) {
+      critically_damped(f.time_constant_s);
+      return;
+    }
+    f.time_constant_s = 0;
+    f.g1 = m.require("g1").number();
+    f.g2_1_s = m.require("g2_1_s").number();
+    // e_{s+1} = [[1 − g1, −T_q], [−g2, 1]] e_s: z² + a1 z + a0 with a1 = g1 − 2, a0 = 1 − g1 − g2 T_q (Jury).
+    const double a0 = 1 - f.g1 - f.g2_1_s * period_s;
+    const double a1 = f.g1 - 2;
+    if (!(std::abs(a0) < 1 && 1 + a1 + a0 > 0 && 1 - a1 + a0 > 0)) {
+      v->fail("the observer's error dynamics (eq. 9) are unstable with g1 = " + format_number(f.g1) +
+              ", g2_1_s = " + format_number(f.g2_1_s) +
+              " at T_q = sensors.wheel_speed.period_s = " + format_number(period_s) +
+              " s: they need g2_1_s < 0, |1 - g1 - g2 T_q| < 1 and 4 - 2 g1 - g2 T_q > 0");
+    }
+  }
+
+  void read_guidance(const Value& v, GuidanceSpec& g) {
+    const Map m = v.map({"mode", "max_rate_deg_s", "max_accel_deg_s2", "segments"});
+    if (const auto x = m.get("mode")) g.mode = static_cast<GuidanceMode>(x->choice(kGuidanceModeNames));
+    if (const auto x = m.get("max_rate_deg_s")) g.max_rate_rad_s = x->number(Range::positive()) * kDeg;
+    if (const auto x = m.get("max_accel_deg_s2")) g.max_accel_rad_s2 = x->number(Range::positive()) * kDeg;
+    if (g.mode != GuidanceMode::kScan) {
+      if (const auto x = m.get("segments")) {
+        x->fail("only used by mode 'scan'; the mode here is '" +
+                kGuidanceModeNames[static_cast<std::size_t>(g.mode)] + "'" +
+                (m.has("mode") ? "" : " (the default)"));
+      }
+      return;
+    }
+    const Value list = m.require("segments");
+    const std::vector<Value> items = list.list();
+    if (items.empty()) list.fail("expected at least one scanning segment, got an empty list");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const Map sm = items[i].map({"start_s", "duration_s", "euler_lvlh_deg", "rate_deg_s"});
+      ScanSegment s;
+      const Value start = sm.require("start_s");
+      s.start_s = start.number(Range::at_least(0));
+      if (s.start_s >= sc_.duration_s) {
+        start.fail("starts at " + format_number(s.start_s) +
+                   " s, not before the end of the run (duration_s = " + format_number(sc_.duration_s) +
+                   " s)");
+      }
+      if (i > 0) {
+        const ScanSegment& prev = g.segments.back();
+        const double end = prev.start_s + prev.duration_s;
+        if (s.start_s < end) {
+          start.fail("overlaps " + items[i - 1].path() + ", which lasts until " + format_number(end) +
+                     " s; segments must be in time order and must not overlap");
+        }
+      }
+      s.duration_s = sm.require("duration_s").number(Range::positive());
+      s.euler_lvlh_rad = vec3(sm.require("euler_lvlh_deg").numbers(3)) * kDeg;
+      if (const auto x = sm.get("rate_deg_s")) {
+        s.rate_rad_s = vec3(x->numbers(3)) * kDeg;
+        if (s.rate_rad_s.cwiseAbs().maxCoeff() > g.max_rate_rad_s * (1 + kMultipleTolerance)) {
+          x->fail("a scanning rate of " + format_number(s.rate_rad_s.cwiseAbs().maxCoeff() / kDeg) +
+                  " deg/s exceeds max_rate_deg_s = " + format_number(g.max_rate_rad_s / kDeg) + " deg/s");
+        }
+      }
+      g.segments.push_back(s);
+    }
+  }
+
+  // ---- failures: validated against the satellites (read before)
+  // ----------------------------------------------
+  void read_failures(const Value& v) {
+    if (!v.node().IsSequence())
+      v.fail("expected a list of failures (lines starting with '- '), got " + v.found());
+    std::vector<std::string> ids;
+    for (const auto& s : sc_.satellites) ids.push_back(s.id);
+    const std::vector<Value> items = v.list();
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const Map m = items[i].map({"at_s", "satellite", "wheel", "mode", "magnitude_Nm"});
+      FailureSpec f;
+      const Value at = m.require("at_s");
+      f.at_s = at.number(Range::at_least(0));
+      if (!(f.at_s < sc_.duration_s)) {
+        at.fail("at " + format_number(f.at_s) + " s is not inside the run: times must be >= 0 and before " +
+                "duration_s = " + format_number(sc_.duration_s) + " s");
+      }
+      const Value sat_value = m.require("satellite");
+      f.satellite = sat_value.string();
+      const auto it = std::find(ids.begin(), ids.end(), f.satellite);
+      if (it == ids.end()) {
+        std::string msg = "unknown satellite '" + f.satellite + "': no satellite has this id";
+        if (const auto c = yaml_schema::closest(f.satellite, ids)) msg += ", did you mean '" + *c + "'?";
+        sat_value.fail(msg + " (ids: " + join(ids) + ")");
+      }
+      const std::size_t j = static_cast<std::size_t>(it - ids.begin());
+      const SatelliteSpec& sat = sc_.satellites[j];
+      if (!sat.wheels) {
+        sat_value.fail("satellite '" + f.satellite + "' has no wheels (" + sources_[j].path + ", line " +
+                       std::to_string(sources_[j].id->mark().line + 1) + ", has no 'wheels' key)");
+      }
+      const Value wheel = m.require("wheel");
+      f.wheel = static_cast<int>(wheel.integer(1, std::numeric_limits<int>::max()));
+      if (f.wheel > sat.wheels->size()) {
+        wheel.fail("satellite '" + f.satellite + "' has " + std::to_string(sat.wheels->size()) +
+                   " wheels (1.." + std::to_string(sat.wheels->size()) + "), got wheel " +
+                   std::to_string(f.wheel));
+      }
+      const std::size_t mode = m.require("mode").choice(kFailureModeNames);
+      f.mode = kFailureModes[mode];
+      const bool needs_magnitude =
+          f.mode == WheelFailureMode::kFrictionIncrease || f.mode == WheelFailureMode::kTorqueLimitReduction;
+      if (!needs_magnitude) {
+        if (const auto x = m.get("magnitude_Nm")) {
+          x->fail("only used by modes friction and torque-limit; the mode here is '" +
+                  kFailureModeNames[mode] + "'");
+        }
+      } else {
+        const Value magnitude = m.require("magnitude_Nm");
+        f.magnitude_Nm = magnitude.number(Range::positive());
+        const double nominal = sat.wheels->wheels[static_cast<std::size_t>(f.wheel - 1)].max_torque_Nm;
+        if (f.mode == WheelFailureMode::kTorqueLimitReduction && f.magnitude_Nm > nominal) {
+          magnitude.fail("a reduced torque limit of " + format_number(f.magnitude_Nm) +
+                         " N m exceeds the wheel's max_torque_Nm = " + format_number(nominal) + " N m");
+        }
+      }
+      for (std::size_t k = 0; k < sc_.failures.size(); ++k) {
+        const FailureSpec& e = sc_.failures[k];
+        if (e.satellite == f.satellite && e.wheel == f.wheel && e.at_s == f.at_s) {
+          at.fail("failures[" + std::to_string(k) + "] (line " + std::to_string(failure_lines_[k]) +
+                  ") already changes wheel " + std::to_string(f.wheel) + " of '" + f.satellite + "' at " +
+                  format_number(f.at_s) + " s; give one failure per wheel and time");
+        }
+      }
+      failure_lines_.push_back(items[i].mark().line + 1);
+      sc_.failures.push_back(f);
+    }
+  }
+
   void check_hcw_chiefs() {
     std::vector<std::string> ids;
     for (const auto& s : sc_.satellites) ids.push_back(s.id);
@@ -464,6 +933,7 @@ class Loader {
   std::string file_;
   Scenario sc_;
   std::vector<SatelliteSource> sources_;
+  std::vector<int> failure_lines_;  // line of each failure read, for the duplicate check
 };
 
 [[noreturn]] void command_line_error(const std::string& key, const std::string& message) {

@@ -77,7 +77,7 @@ TEST(ScenarioErrors, UnknownKeyListsAllowedKeys) {
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 10, 1, "no_such_key_check");
   EXPECT_EQ(c.what,
             "inline.yaml:10:1: key 'no_such_key_check': unknown key (allowed here: name, epoch, step_s, "
-            "duration_s, constants, environment, integrator, run, recording, satellites)");
+            "duration_s, constants, environment, integrator, run, recording, failures, satellites)");
 }
 
 TEST(ScenarioErrors, UnknownKeySuggestsClosest) {
@@ -88,7 +88,7 @@ TEST(ScenarioErrors, UnknownKeySuggestsClosest) {
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 7, 5, "satellites[0].mas_kg");
   EXPECT_EQ(c.what,
             "inline.yaml:7:5: key 'satellites[0].mas_kg': unknown key, did you mean 'mass_kg'? (allowed "
-            "here: id, mass_kg, aero, attitude, orbit)");
+            "here: id, mass_kg, aero, attitude, orbit, inertia_kg_m2, wheels, magnetorquers, sensors, adcs)");
 }
 
 TEST(ScenarioErrors, UnknownKeyInFlowMapping) {

@@ -1,0 +1,107 @@
+# [WHEELS] §5 (MODELS.md §10): a 250 kg land-survey minisatellite (telescope 0.4 m aperture, 4 m focal length,
+# 4.58 deg field, 48 km swath) on a sun-synchronous 600 km orbit, with a GE pyramid of four reaction wheels
+# and magnetorquers; two scanning routes with a 20 deg roll slew between them.
+#
+# Issue 5 groundwork: the attitude hardware, ADCS and failure keys below are loaded and validated, but the
+# services do not use them yet — this run still holds the attitude fixed in LVLH, as every scenario does today.
+#
+# Every key is described in docs/scenario-reference.md ("Attitude hardware and ADCS", "failures").
+
+name: wheels-survey-600km
+
+epoch: 2025-03-20T00:00:00Z
+
+# One orbit at 600 km is 5792 s; 3000 s covers both routes and the slew between them.
+step_s: 1
+duration_s: 3000
+
+environment:
+  gravity:
+    j2: true
+  atmosphere:
+    model: exponential
+    corotating: true
+  magnetic_field:
+    # The two-wheel + magnetorquer law depends on where B lies in body axes (MODELS.md §10).
+    model: igrf
+    degree: 13
+  shadow: conical
+
+run:
+  domain_id: 0
+  transport: shm
+  seed: 1
+
+satellites:
+  - id: survey
+    mass_kg: 250
+    attitude:
+      euler_lvlh_deg: [0, 0, 0]      # nadir: body axes = LVLH axes
+    orbit:
+      elements:
+        # Sun-synchronous at 600 km: the J2 node drift -1.5 n J2 (R_e/a)^2 cos i equals the Sun's 1.991e-7 rad/s
+        # for i = 97.76 deg (a = 6971 km, R_e = 6378 km).
+        altitude_m: 600e3
+        e: 0
+        i_deg: 97.8
+        raan_deg: 0
+        argp_deg: 0
+        true_anomaly_deg: 0
+
+    # ASSUMPTION: [WHEELS] does not give the inertia in MODELS.md §10. These are the principal moments of a
+    # 250 kg body about 1.2 x 1.0 x 0.9 m with its mass spread evenly (J = m (b^2 + c^2) / 12 and so on), rounded.
+    inertia_kg_m2: [38, 47, 51]
+
+    wheels:
+      layout: ge-pyramid             # [WHEELS] Fig. 1b, eq. 1: a1..a4 around body z
+      gamma_deg: 72                  # γ
+      rotor_inertia_kg_m2: 0.02      # ASSUMPTION (not in §10): 10 N m s at 500 rad/s (4800 rpm)
+      max_torque_Nm: 0.2             # m^m
+      max_momentum_Nms: 10           # h^m
+      dry_friction_Nm: 2e-4          # m^fm
+      viscous_friction_Nms: 0        # not in the paper
+      initial_speed_rad_s: 0         # one number for all wheels, or [Ω1, Ω2, Ω3, Ω4]
+
+    magnetorquers:
+      max_dipole_Am2: 200            # l^m
+
+    sensors:
+      # Ideal measurements, as for the paper's Tables 1-2. Realistic values for a start: star tracker
+      # noise_rad 1e-5 (2 arcsec), gyro noise_rad_s 1e-6, wheel speed noise_rad_s 0.01, magnetometer noise_T 1e-7.
+      star_tracker: {period_s: 0.25, noise_rad: 0, bias_rad: 0}
+      gyro: {noise_rad_s: 0, bias_rad_s: 0}
+      wheel_speed: {period_s: 0.1, noise_rad_s: 0}
+      magnetometer: {noise_T: 0}
+
+    adcs:
+      period_s: 2                    # T_u
+      magnetic_period_s: 2           # T_u^m
+      distribution: {rho: 0.5, phi_rho_1_s: 0.01, mu_rho_1_s: 0.1}   # tuning law, eq. 5-6
+      attitude_law:
+        # Eq. 12, untuned starting point (the defaults): omega_n = 0.1 rad/s, zeta = 0.7 at T_u = 2 s.
+        b: [0, 0, 0]
+        c: [-7, -7, -7]
+        k_1_s2: [0.01, 0.01, 0.01]
+        p: [8, 8, 8]
+        filter_time_constant_s: 0
+        rate_damping_1_s: [0, 0, 0]
+      friction_observer: {time_constant_s: 2}   # critically damped eq. 9 at T_q = 0.1 s
+      unloading: {dump_impulse_Nms: 0.005}      # ΔI^m per T_u^m
+      guidance:
+        mode: scan
+        max_rate_deg_s: 1.2          # ω^m
+        max_accel_deg_s2: 0.1        # ε^m
+        # Illustrative routes (MODELS.md §10 does not give the paper's route parameters): a slow along-track
+        # pitch sweep at roll -10 deg, then the 20 deg roll slew, then the same sweep at roll +10 deg.
+        segments:
+          - {start_s: 600, duration_s: 600, euler_lvlh_deg: [-10, -15, 0], rate_deg_s: [0, 0.05, 0]}
+          - {start_s: 1500, duration_s: 600, euler_lvlh_deg: [10, -15, 0], rate_deg_s: [0, 0.05, 0]}
+      failure_detection: command-only   # or observer: also detect a wheel that does not respond
+
+# Scheduled wheel failures (wheels are numbered 1..4 as in the paper). For example, lose the pair (1, 3) — from
+# different original pairs, so the scan can still be followed — before the second route:
+# failures:
+#   - {at_s: 1300, satellite: survey, wheel: 1, mode: off}
+#   - {at_s: 1300, satellite: survey, wheel: 3, mode: stuck}
+#   - {at_s: 2500, satellite: survey, wheel: 1, mode: recover}
+#   - {at_s: 2600, satellite: survey, wheel: 2, mode: friction, magnitude_Nm: 1e-3}
