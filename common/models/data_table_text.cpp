@@ -1,6 +1,7 @@
 // Text helpers of the data-table loaders.
 #include "models/data_table_text.h"
 
+#include <fstream>
 #include <stdexcept>
 
 namespace cs::data_table {
@@ -26,6 +27,20 @@ std::vector<std::string> split_csv(const std::string& line) {
     start = comma + 1;
   }
   return out;
+}
+
+CsvTable read_csv_table(const std::string& path, const std::string& cannot_open) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": " + cannot_open);
+  CsvTable t;
+  std::string line;
+  while (std::getline(in, line)) {
+    ++t.last_line;
+    const std::string s = trim(line);
+    if (s.empty() || s[0] == '#') continue;
+    t.rows.push_back(CsvRow{t.last_line, split_csv(s)});
+  }
+  return t;
 }
 
 }  // namespace cs::data_table

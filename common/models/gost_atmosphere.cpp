@@ -46,7 +46,6 @@ constexpr Correction kCorrections[] = {
 
 using data_table::fail;
 using data_table::split_csv;
-using data_table::trim;
 
 double parse_number(const std::string& cell, const std::string& path, int line) {
   char* end = nullptr;
@@ -112,19 +111,16 @@ struct CoefficientTable {
 
 // Table 2 or 3: '#' comments, the header "coef,F0_75,...", then one row per coefficient, each exactly once.
 CoefficientTable load_coefficient_table(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the GOST coefficient table");
+  const data_table::CsvTable table =
+      data_table::read_csv_table(path, "cannot open the GOST coefficient table");
   const auto slots = row_slots();
   CoefficientTable t;
   std::set<std::string> seen;
-  std::string line;
   int line_no = 0;
   bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string s = trim(line);
-    if (s.empty() || s[0] == '#') continue;
-    const auto cells = split_csv(s);
+  for (const data_table::CsvRow& row : table.rows) {
+    line_no = row.line;
+    const std::vector<std::string>& cells = row.cells;
     if (!header) {
       if (cells.size() < 2 || cells[0] != "coef") fail(path, line_no, "expected the header 'coef,F0_75,...'");
       for (std::size_t k = 1; k < cells.size(); ++k) {
@@ -148,6 +144,7 @@ CoefficientTable load_coefficient_table(const std::string& path) {
     for (std::size_t k = 0; k < t.f0_levels.size(); ++k)
       slot->second(t.columns[k]) = parse_number(cells[k + 1], path, line_no);
   }
+  line_no = table.last_line;
   if (!header) fail(path, line_no, "no header line");
   for (const auto& [name, unused] : slots)
     if (!seen.count(name)) fail(path, line_no, "coefficient '" + name + "' is missing");
@@ -156,18 +153,15 @@ CoefficientTable load_coefficient_table(const std::string& path) {
 
 // Table 1: header "i,A_i", rows i = 0..8.
 std::vector<double> load_seasonal_table(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the GOST Table 1 (A(d) coefficients)");
+  const data_table::CsvTable table =
+      data_table::read_csv_table(path, "cannot open the GOST Table 1 (A(d) coefficients)");
   std::vector<double> a(9, 0.0);
   std::vector<bool> seen(9, false);
-  std::string line;
   int line_no = 0;
   bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string s = trim(line);
-    if (s.empty() || s[0] == '#') continue;
-    const auto cells = split_csv(s);
+  for (const data_table::CsvRow& row : table.rows) {
+    line_no = row.line;
+    const std::vector<std::string>& cells = row.cells;
     if (!header) {
       if (cells != std::vector<std::string>{"i", "A_i"}) fail(path, line_no, "expected the header 'i,A_i'");
       header = true;
@@ -181,6 +175,7 @@ std::vector<double> load_seasonal_table(const std::string& path) {
     seen[k] = true;
     a[k] = parse_number(cells[1], path, line_no);
   }
+  line_no = table.last_line;
   if (!header) fail(path, line_no, "no header line");
   for (int k = 0; k < 9; ++k)
     if (!seen[k]) fail(path, line_no, "A_" + std::to_string(k) + " is missing");

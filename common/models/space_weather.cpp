@@ -23,7 +23,6 @@ const char* const kKp3hColumns[8] = {"kp3h_00", "kp3h_03", "kp3h_06", "kp3h_09",
 
 using data_table::fail;
 using data_table::split_csv;
-using data_table::trim;
 
 // A finite number filling the whole cell, or a runtime_error naming the file, line and column.
 double parse_number(const std::string& cell, const std::string& path, int line, const std::string& column) {
@@ -36,26 +35,19 @@ double parse_number(const std::string& cell, const std::string& path, int line, 
   return v;
 }
 
-bool is_skipped(const std::string& line) {
-  const std::string t = trim(line);
-  return t.empty() || t[0] == '#';
-}
-
 bool kp_in_range(double kp) { return kp >= 0.0 && kp <= 9.0; }
 
 }  // namespace
 
 KpApTable KpApTable::load(const std::string& csv_path) {
-  std::ifstream in(csv_path);
-  if (!in) throw std::runtime_error(csv_path + ": cannot open the Kp-to-Ap table (GOST Table A.1)");
+  const data_table::CsvTable table =
+      data_table::read_csv_table(csv_path, "cannot open the Kp-to-Ap table (GOST Table A.1)");
   KpApTable t;
-  std::string line;
   int line_no = 0;
   bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (is_skipped(line)) continue;
-    const auto cells = split_csv(line);
+  for (const data_table::CsvRow& row : table.rows) {
+    line_no = row.line;
+    const std::vector<std::string>& cells = row.cells;
     if (!header) {
       if (cells != std::vector<std::string>{"Kp_label", "Kp_value", "Ap"})
         fail(csv_path, line_no, "expected the header 'Kp_label,Kp_value,Ap'");
@@ -72,6 +64,7 @@ KpApTable KpApTable::load(const std::string& csv_path) {
     t.kp_.push_back(kp);
     t.ap_.push_back(ap);
   }
+  line_no = table.last_line;
   if (!header) fail(csv_path, line_no, "no header line");
   if (t.kp_.size() < 2 || t.kp_.front() != 0.0 || std::abs(t.kp_.back() - 9.0) > 1e-6)
     fail(csv_path, line_no, "the table must run from Kp = 0 to Kp = 9");
@@ -112,19 +105,17 @@ SpaceWeather SpaceWeather::constant(double f107_sfu, double f81_sfu, double kp_d
 }
 
 SpaceWeather SpaceWeather::load_table(const std::string& csv_path, const KpApTable& kp_ap) {
-  std::ifstream in(csv_path);
-  if (!in) throw std::runtime_error(csv_path + ": cannot open the space-weather table");
+  const data_table::CsvTable table =
+      data_table::read_csv_table(csv_path, "cannot open the space-weather table");
   SpaceWeather w;
   w.kp_ap_ = kp_ap;
   w.source_ = csv_path;
   std::map<std::string, std::size_t> col;  // column name -> index
-  std::string line;
   int line_no = 0;
   int n_kp3h = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (is_skipped(line)) continue;
-    const auto cells = split_csv(line);
+  for (const data_table::CsvRow& row : table.rows) {
+    line_no = row.line;
+    const std::vector<std::string>& cells = row.cells;
     if (col.empty()) {  // the header
       for (std::size_t k = 0; k < cells.size(); ++k) {
         const std::string& name = cells[k];
@@ -170,6 +161,7 @@ SpaceWeather SpaceWeather::load_table(const std::string& csv_path, const KpApTab
     }
     w.days_.push_back(d);
   }
+  line_no = table.last_line;
   if (col.empty()) fail(csv_path, line_no, "no header line");
   if (w.days_.empty()) fail(csv_path, line_no, "no data rows");
   // F81 where the file leaves it out and the 80 previous days are in the table.
