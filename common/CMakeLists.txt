@@ -22,7 +22,7 @@ target_link_libraries(cs_scenario PUBLIC cs_models PRIVATE yaml-cpp::yaml-cpp)
 
 file(GLOB CS_SIM_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
 add_library(cs_sim STATIC ${CS_SIM_SRC})
-target_link_libraries(cs_sim PUBLIC cs_scenario cs_models cs_digest)
+target_link_libraries(cs_sim PUBLIC cs_adcs cs_scenario cs_models cs_digest)
 
 file(GLOB CS_PROCESS_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/process/*.cpp)
 add_library(cs_process STATIC ${CS_PROCESS_SRC})
@@ -42,3 +42,9 @@ target_link_libraries(cs_recording PUBLIC cs_digest PRIVATE PkgConfig::ZSTD PkgC
 file(GLOB CS_CONTROL_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cpp)
 add_library(cs_control STATIC ${CS_CONTROL_SRC})
 target_link_libraries(cs_control PUBLIC cs_math)
+
+# ADCS inside the satellite process: sensors, guidance, mode logic and the attitude model that joins them to
+# the dynamics ([WHEELS], MODELS.md §8–10). No DDS in it.
+file(GLOB CS_ADCS_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/adcs/*.cpp)
+add_library(cs_adcs STATIC ${CS_ADCS_SRC})
+target_link_libraries(cs_adcs PUBLIC cs_control cs_models cs_scenario)

@@ -85,13 +85,8 @@ Vec4 distribute_torque_one_failed(const Vec3& M_required_body, const GeCluster& 
 }
 
 TwoWheelMagneticCommand distribute_torque_two_wheels(const Vec3& M_required_body, const Vec3& B_body_T,
-                                                     const GeCluster& cluster, int p, int q,
-                                                     double max_dipole_A_m2) {
-  if (p < 0 || p > 3 || q < 0 || q > 3 || p == q)
-    throw std::invalid_argument("wheels p, q must differ, 0..3");
-  const Mat34 a4 = ge_axes_body(cluster);
+                                                     const Vec3& ap, const Vec3& aq, double max_dipole_A_m2) {
   TwoWheelMagneticCommand out;
-  const Vec3 ap = a4.col(p), aq = a4.col(q);
   out.axis_body = ap.cross(aq).normalized();
   Mat3 am;
   am << ap, aq, out.axis_body;
@@ -110,8 +105,23 @@ TwoWheelMagneticCommand distribute_torque_two_wheels(const Vec3& M_required_body
   const Vec3& mm = out.magnetic_torque_body_N_m;
   const Vec3 qpq = -M_required_body + mm - mm.dot(out.axis_body) * out.axis_body;
   const Vec3 sol = am.partialPivLu().solve(qpq);
-  out.wheel_torque_N_m[p] = sol[0];
-  out.wheel_torque_N_m[q] = sol[1];
+  out.wheel_torque_N_m[0] = sol[0];
+  out.wheel_torque_N_m[1] = sol[1];
+  return out;
+}
+
+TwoWheelMagneticCommand distribute_torque_two_wheels(const Vec3& M_required_body, const Vec3& B_body_T,
+                                                     const GeCluster& cluster, int p, int q,
+                                                     double max_dipole_A_m2) {
+  if (p < 0 || p > 3 || q < 0 || q > 3 || p == q)
+    throw std::invalid_argument("wheels p, q must differ, 0..3");
+  const Mat34 a4 = ge_axes_body(cluster);
+  TwoWheelMagneticCommand out =
+      distribute_torque_two_wheels(M_required_body, B_body_T, a4.col(p), a4.col(q), max_dipole_A_m2);
+  const double mp = out.wheel_torque_N_m[0], mq = out.wheel_torque_N_m[1];
+  out.wheel_torque_N_m.setZero();
+  out.wheel_torque_N_m[p] = mp;
+  out.wheel_torque_N_m[q] = mq;
   return out;
 }
 

@@ -67,5 +67,9 @@ struct TwoWheelMagneticCommand {
 TwoWheelMagneticCommand distribute_torque_two_wheels(const Vec3& M_required_body_N_m, const Vec3& B_body_T,
                                                      const GeCluster& cluster, int p, int q,
                                                      double max_dipole_A_m2);
+// The same law for any two wheel axes a_p, a_q (body); wheel_torque_N_m[0], [1] are m_p, m_q (the rest 0).
+TwoWheelMagneticCommand distribute_torque_two_wheels(const Vec3& M_required_body_N_m, const Vec3& B_body_T,
+                                                     const Vec3& a_p_body, const Vec3& a_q_body,
+                                                     double max_dipole_A_m2);
 
 }  // namespace cs

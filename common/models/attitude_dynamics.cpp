@@ -53,48 +53,64 @@ AttitudeState AttitudeDynamics::from_vector(const Eigen::VectorXd& y) const {
 Eigen::VectorXd AttitudeDynamics::derivative(double t_s, const Eigen::VectorXd& y,
                                              const AttitudeInputs& in) const {
   if (y.size() != state_size()) throw std::invalid_argument("AttitudeDynamics: wrong state vector size");
+  Eigen::VectorXd dy(state_size());
+  derivative(t_s, y.data(), dy.data(), in);
+  return dy;
+}
+
+void AttitudeDynamics::derivative(double t_s, const double* y, double* dy, const AttitudeInputs& in) const {
   const int n = wheels_.size();
   const double qw = y[0];
-  const Vec3 qv = y.segment<3>(1);
-  const Vec3 w = y.segment<3>(4);
-  const Eigen::VectorXd speed = y.tail(n);
+  const Vec3 qv(y[1], y[2], y[3]);
+  const Vec3 w(y[4], y[5], y[6]);
+  const double* speed = y + 7;
 
-  Eigen::VectorXd dy(state_size());
   // Λ̇ = ½ Λ ∘ (0, ω)
   dy[0] = -0.5 * qv.dot(w);
-  dy.segment<3>(1) = 0.5 * (qw * w + qv.cross(w));
+  const Vec3 dq = 0.5 * (qw * w + qv.cross(w));
+  dy[1] = dq.x();
+  dy[2] = dq.y();
+  dy[3] = dq.z();
 
+  Vec3 h_body = Vec3::Zero();
+  for (int p = 0; p < n; ++p) {
+    const WheelProperties& wp = wheels_.wheel(p);
+    h_body += wp.axis_body * (wp.rotor_inertia_kgm2 * speed[p]);
+  }
   const Mat3 r_eci_from_body = Quat(qw, qv.x(), qv.y(), qv.z()).normalized().toRotationMatrix();
-  Vec3 torque = in.disturbance_body_Nm - w.cross(inertia_ * w + wheels_.momentum_body_Nms(speed));
+  Vec3 torque = in.disturbance_body_Nm - w.cross(inertia_ * w + h_body);
   torque += magnetorquer_torque_Nm(in.dipole_body_Am2, r_eci_from_body.transpose() * in.b_field_eci_T);
   if (in.position_eci_m)
     torque += gravity_gradient_torque_Nm(inertia_, r_eci_from_body.transpose() * in.position_eci_m(t_s), mu_);
 
-  const Eigen::VectorXd cmd =
-      in.wheel_torque_command_Nm.size() == 0 ? Eigen::VectorXd::Zero(n) : in.wheel_torque_command_Nm;
-  const Eigen::VectorXd net = wheels_.motor_torque_Nm(cmd, speed) - wheels_.friction_torque_Nm(speed);
-
-  std::vector<int> free;
+  // [J D_r; D_rᵀ diag(J_r)] over the free wheels, in fixed-capacity storage (no allocation).
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3 + kMaxWheels, 3 + kMaxWheels>;
+  using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 + kMaxWheels, 1>;
+  int free[kMaxWheels];
+  int k = 0;
   for (int p = 0; p < n; ++p)
-    if (!wheels_.health(p).stuck) free.push_back(p);
-  const int k = static_cast<int>(free.size());
-  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(3 + k, 3 + k);
-  Eigen::VectorXd rhs(3 + k);
+    if (!wheels_.health(p).stuck) free[k++] = p;
+  Small m = Small::Zero(3 + k, 3 + k);
+  SmallVec rhs(3 + k);
   m.topLeftCorner<3, 3>() = inertia_;
   rhs.head<3>() = torque;
+  const bool no_cmd = in.wheel_torque_command_Nm.size() == 0;
   for (int j = 0; j < k; ++j) {
-    const WheelProperties& wp = wheels_.wheel(free[j]);
+    const int p = free[j];
+    const WheelProperties& wp = wheels_.wheel(p);
     const Vec3 d = wp.rotor_inertia_kgm2 * wp.axis_body;
     m.block<3, 1>(0, 3 + j) = d;
     m.block<1, 3>(3 + j, 0) = d.transpose();
     m(3 + j, 3 + j) = wp.rotor_inertia_kgm2;
-    rhs[3 + j] = net[free[j]];
+    const double cmd = no_cmd ? 0.0 : in.wheel_torque_command_Nm[p];
+    rhs[3 + j] = wheels_.motor_torque_Nm(p, cmd, speed[p]) - wheels_.friction_torque_Nm(p, speed[p]);
   }
-  const Eigen::VectorXd x = m.ldlt().solve(rhs);
-  dy.segment<3>(4) = x.head<3>();
-  dy.tail(n).setZero();
+  const SmallVec x = m.ldlt().solve(rhs);
+  dy[4] = x[0];
+  dy[5] = x[1];
+  dy[6] = x[2];
+  for (int p = 0; p < n; ++p) dy[7 + p] = 0.0;
   for (int j = 0; j < k; ++j) dy[7 + free[j]] = x[3 + j];
-  return dy;
 }
 
 Vec3 AttitudeDynamics::angular_momentum_body_Nms(const AttitudeState& s) const {
@@ -157,20 +173,27 @@ void AttitudePropagator::advance_to(double t_s, const AttitudeInputs& in) {
   if (span == 0) return;
   const long n = static_cast<long>(std::ceil(span / max_step_ * (1 - 1e-12)));
   const double h = span / static_cast<double>(n);
-  Eigen::VectorXd y = dynamics_.to_vector(state_);
+  if (in.wheel_torque_command_Nm.size() != 0 && in.wheel_torque_command_Nm.size() != dynamics_.wheels().size())
+    throw std::invalid_argument("AttitudePropagator: one torque command per wheel needed");
+  using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7 + kMaxWheels, 1>;
+  const Eigen::VectorXd y0 = dynamics_.to_vector(state_);
+  State y = y0, k1(y.size()), k2(y.size()), k3(y.size()), k4(y.size()), tmp(y.size());
   const double t0 = t_;
   for (long i = 0; i < n; ++i) {
     const double t = t0 + h * static_cast<double>(i);
-    const Eigen::VectorXd k1 = dynamics_.derivative(t, y, in);
-    const Eigen::VectorXd k2 = dynamics_.derivative(t + h / 2, y + h / 2 * k1, in);
-    const Eigen::VectorXd k3 = dynamics_.derivative(t + h / 2, y + h / 2 * k2, in);
-    const Eigen::VectorXd k4 = dynamics_.derivative(t + h, y + h * k3, in);
+    dynamics_.derivative(t, y.data(), k1.data(), in);
+    tmp = y + h / 2 * k1;
+    dynamics_.derivative(t + h / 2, tmp.data(), k2.data(), in);
+    tmp = y + h / 2 * k2;
+    dynamics_.derivative(t + h / 2, tmp.data(), k3.data(), in);
+    tmp = y + h * k3;
+    dynamics_.derivative(t + h, tmp.data(), k4.data(), in);
     y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
     y.head<4>().normalize();
     ++steps_;
   }
   t_ = t_s;
-  state_ = dynamics_.from_vector(y);
+  state_ = dynamics_.from_vector(Eigen::VectorXd(y));
 }
 
 }  // namespace cs

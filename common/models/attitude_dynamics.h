@@ -55,6 +55,8 @@ class AttitudeDynamics {
   AttitudeState from_vector(const Eigen::VectorXd& y) const;
   // ẏ(t, y) for an ODE integrator (e.g. wrapped into a SUNDIALS N_Vector right-hand side).
   Eigen::VectorXd derivative(double t_s, const Eigen::VectorXd& y, const AttitudeInputs& in) const;
+  // The same into dy (both of state_size()), without allocation.
+  void derivative(double t_s, const double* y, double* dy, const AttitudeInputs& in) const;
 
   Vec3 angular_momentum_body_Nms(const AttitudeState& s) const;  // G = Jω + H
   Vec3 angular_momentum_eci_Nms(const AttitudeState& s) const;   // R(Λ) G

@@ -29,6 +29,9 @@ class SatelliteOrbitModel {
   // Reference mode for the coupling-error measurement: the density is evaluated continuously from the models.
   void advance_continuous(const EnvironmentModels& env, double t_next_s);
 
+  // The attitude the drag sees from now on (body → LVLH; held in LVLH over the next steps).
+  void hold_attitude_in_lvlh(const Quat& q_body_to_lvlh) { sc_.q_body_to_lvlh = q_body_to_lvlh.normalized(); }
+
   double t_s() const { return prop_->t_s(); }
   StateVector state() const { return prop_->state(); }
   Quat q_body_to_eci() const;     // attitude held in LVLH

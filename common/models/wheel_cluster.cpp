@@ -47,6 +47,9 @@ const char* to_string(WheelFailureMode m) {
 
 WheelCluster::WheelCluster(std::vector<WheelProperties> wheels, const WheelModelSettings& settings)
     : wheels_(std::move(wheels)), health_(wheels_.size()), settings_(settings) {
+  if (wheels_.size() > static_cast<std::size_t>(kMaxWheels))
+    throw std::invalid_argument("WheelCluster: at most " + std::to_string(kMaxWheels) + " wheels, got " +
+                                std::to_string(wheels_.size()));
   for (std::size_t i = 0; i < wheels_.size(); ++i) {
     WheelProperties& w = wheels_[i];
     const std::string id = "WheelCluster: wheel " + std::to_string(i + 1) + ": ";
@@ -112,40 +115,42 @@ double WheelCluster::dry_friction_Nm(int i) const {
   return wheels_.at(i).dry_friction_Nm + health_.at(i).extra_dry_friction_Nm;
 }
 
+double WheelCluster::motor_torque_Nm(int p, double commanded_Nm, double speed_rad_s) const {
+  if (health_[p].off || health_[p].stuck || !std::isfinite(commanded_Nm)) return 0.0;
+  const double lim = torque_limit_Nm(p);
+  double mp = std::clamp(commanded_Nm, -lim, lim);
+  const double h = wheels_[p].rotor_inertia_kgm2 * speed_rad_s;
+  if (mp * h > 0) {  // drives |h| up: taper to zero at h^m
+    const double room = std::max(0.0, (wheels_[p].max_momentum_Nms - std::abs(h)) / settings_.saturation_time_s);
+    mp = std::copysign(std::min(std::abs(mp), room), mp);
+  }
+  return mp;
+}
+
+double WheelCluster::friction_torque_Nm(int p, double w) const {
+  if (health_[p].stuck) return 0.0;
+  const double dry = dry_friction_Nm(p);
+  double coulomb = 0;
+  if (dry > 0) {
+    const double band = dry * settings_.friction_smoothing_time_s / wheels_[p].rotor_inertia_kgm2;  // Ω_s
+    coulomb = dry * std::clamp(w / band, -1.0, 1.0);
+  }
+  return coulomb + wheels_[p].viscous_friction_Nms * w;
+}
+
 Eigen::VectorXd WheelCluster::motor_torque_Nm(const Eigen::VectorXd& commanded_Nm,
                                               const Eigen::VectorXd& speed_rad_s) const {
   check_size(commanded_Nm, size(), "commanded torque");
   check_size(speed_rad_s, size(), "wheel speed");
-  Eigen::VectorXd m = Eigen::VectorXd::Zero(size());
-  for (int p = 0; p < size(); ++p) {
-    if (health_[p].off || health_[p].stuck || !std::isfinite(commanded_Nm[p])) continue;
-    const double lim = torque_limit_Nm(p);
-    double mp = std::clamp(commanded_Nm[p], -lim, lim);
-    const double h = wheels_[p].rotor_inertia_kgm2 * speed_rad_s[p];
-    if (mp * h > 0) {  // drives |h| up: taper to zero at h^m
-      const double room =
-          std::max(0.0, (wheels_[p].max_momentum_Nms - std::abs(h)) / settings_.saturation_time_s);
-      mp = std::copysign(std::min(std::abs(mp), room), mp);
-    }
-    m[p] = mp;
-  }
+  Eigen::VectorXd m(size());
+  for (int p = 0; p < size(); ++p) m[p] = motor_torque_Nm(p, commanded_Nm[p], speed_rad_s[p]);
   return m;
 }
 
 Eigen::VectorXd WheelCluster::friction_torque_Nm(const Eigen::VectorXd& speed_rad_s) const {
   check_size(speed_rad_s, size(), "wheel speed");
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(size());
-  for (int p = 0; p < size(); ++p) {
-    if (health_[p].stuck) continue;
-    const double w = speed_rad_s[p];
-    const double dry = dry_friction_Nm(p);
-    double coulomb = 0;
-    if (dry > 0) {
-      const double band = dry * settings_.friction_smoothing_time_s / wheels_[p].rotor_inertia_kgm2;  // Ω_s
-      coulomb = dry * std::clamp(w / band, -1.0, 1.0);
-    }
-    f[p] = coulomb + wheels_[p].viscous_friction_Nms * w;
-  }
+  Eigen::VectorXd f(size());
+  for (int p = 0; p < size(); ++p) f[p] = friction_torque_Nm(p, speed_rad_s[p]);
   return f;
 }
 

@@ -50,6 +50,7 @@ struct WheelModelSettings {
 };
 
 using WheelAxes = Eigen::Matrix<double, 3, Eigen::Dynamic>;
+inline constexpr int kMaxWheels = 8;  // per cluster (telemetry sequences, fixed-size integrator storage)
 
 class WheelCluster {
  public:
@@ -82,6 +83,9 @@ class WheelCluster {
                                   const Eigen::VectorXd& speed_rad_s) const;
   // Friction m^f_p (0 for a stuck wheel, whose rotor does not move relative to the body).
   Eigen::VectorXd friction_torque_Nm(const Eigen::VectorXd& speed_rad_s) const;
+  // The same for wheel p (0-based), without allocation (the integrator's inner loop).
+  double motor_torque_Nm(int p, double commanded_Nm, double speed_rad_s) const;
+  double friction_torque_Nm(int p, double speed_rad_s) const;
   // H = Σ a_p J_r Ω_p in body.
   Vec3 momentum_body_Nms(const Eigen::VectorXd& speed_rad_s) const;
   // Reaction of the rotors on the body, −Σ a_p (m_p − m^f_p) (the gyroscopic −ω × H belongs to the dynamics).

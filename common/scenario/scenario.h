@@ -185,4 +185,11 @@ struct Scenario {
 
 const char* to_string(Transport t);
 
+// The first step k with k · step_s ≥ t_s (the step at whose start a failure at t_s takes effect; 0 for t_s ≤
+// 0, saturating at UINT64_MAX). The supervisor and the single-process reference use this one rule.
+std::uint64_t step_at_or_after(double t_s, double step_s);
+inline std::uint64_t failure_step(const Scenario& sc, const FailureSpec& f) {
+  return step_at_or_after(f.at_s, sc.step_s);
+}
+
 }  // namespace cs

@@ -366,20 +366,22 @@ class Loader {
   }
 
   void read_aero(const Value& v, AeroProperties& aero) {
-    const Map m = v.map({"epsilon", "eta", "body_cd", "body_area_m2", "plates"});
+    const Map m = v.map({"epsilon", "eta", "body_cd", "body_area_m2", "body_center_of_pressure_m", "plates"});
     if (const auto x = m.get("epsilon")) aero.epsilon = x->number(Range::closed(0, 1));
     if (const auto x = m.get("eta")) aero.eta = x->number(Range::at_least(0));
     if (const auto x = m.get("body_cd")) aero.body_cd = x->number(Range::at_least(0));
     if (const auto x = m.get("body_area_m2")) aero.body_area_m2 = x->number(Range::at_least(0));
+    if (const auto x = m.get("body_center_of_pressure_m")) aero.body_center_of_pressure_m = vec3(x->numbers(3));
     if (const auto x = m.get("plates")) {
       for (const Value& item : x->list()) {
-        const Map pm = item.map({"normal_body", "area_m2"});
+        const Map pm = item.map({"normal_body", "area_m2", "center_of_pressure_m"});
         const Value normal = pm.require("normal_body");
         const Vec3 n = vec3(normal.numbers(3));
         if (!(n.norm() > 0)) normal.fail("a plate normal must be a non-zero vector, got [0, 0, 0]");
         AeroPlate plate;
         plate.normal_body = n.normalized();
         plate.area_m2 = pm.require("area_m2").number(Range::positive());
+        if (const auto c = pm.get("center_of_pressure_m")) plate.center_of_pressure_body_m = vec3(c->numbers(3));
         aero.plates.push_back(plate);
       }
     }
@@ -593,6 +595,10 @@ class Loader {
       const std::vector<Value> items = list.list();
       if (items.size() < 3) {
         list.fail("expected at least 3 wheel axes (3 numbers each), got " + list.found());
+      }
+      if (items.size() > static_cast<std::size_t>(kMaxWheels)) {
+        list.fail("at most " + std::to_string(kMaxWheels) + " wheels are supported (the telemetry carries 8), got " +
+                  std::to_string(items.size()));
       }
       axes.resize(3, static_cast<Eigen::Index>(items.size()));
       for (std::size_t i = 0; i < items.size(); ++i) {

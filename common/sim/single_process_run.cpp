@@ -7,13 +7,13 @@
 
 #include "digest/state_digest.h"
 #include "models/environment_models.h"
-#include "models/satellite_orbit_model.h"
+#include "sim/satellite_model.h"
 #include "scenario/scenario_loader.h"
 
 namespace cs {
 
 namespace {
-void digest_state(StateDigest& d, std::uint64_t k, const SatelliteOrbitModel& m) {
+void digest_state(StateDigest& d, std::uint64_t k, const SatelliteModel& m) {
   const StateVector s = m.state();
   const Quat q = m.q_body_to_eci();
   const Vec3 w = m.omega_body_rad_s();
@@ -28,17 +28,10 @@ void digest_state(StateDigest& d, std::uint64_t k, const SatelliteOrbitModel& m)
 SingleProcessResult run_single_process(const Scenario& sc, CouplingMode mode, const StateObserver& observe) {
   const auto start = std::chrono::steady_clock::now();
   EnvironmentModels env(sc.environment);
-  std::vector<std::unique_ptr<SatelliteOrbitModel>> sats;
+  std::vector<std::unique_ptr<SatelliteModel>> sats;
   std::vector<StateDigest> digests(sc.satellites.size());
-  for (const auto& spec : sc.satellites) {
-    SpacecraftConfig c;
-    c.id = spec.id;
-    c.mass_kg = spec.mass_kg;
-    c.aero = spec.aero;
-    c.q_body_to_lvlh = spec.q_body_to_lvlh;
-    sats.push_back(std::make_unique<SatelliteOrbitModel>(c, sc.environment, sc.integrator, 0.0,
-                                                         initial_state_eci(sc, spec)));
-  }
+  for (const auto& spec : sc.satellites)
+    sats.push_back(std::make_unique<SatelliteModel>(sc, spec, sc.environment));
   const std::uint64_t K = sc.steps();
   for (std::size_t i = 0; i < sats.size(); ++i) {
     digest_state(digests[i], 0, *sats[i]);
@@ -48,6 +41,9 @@ SingleProcessResult run_single_process(const Scenario& sc, CouplingMode mode, co
     const double t_next = static_cast<double>(k + 1) * sc.step_s;
     for (std::size_t i = 0; i < sats.size(); ++i) {
       auto& m = *sats[i];
+      // The scenario's failures of step k, in file order (as the supervisor puts them into the grants).
+      for (const FailureSpec& f : sc.failures)
+        if (f.satellite == sc.satellites[i].id && failure_step(sc, f) == k) m.apply_failure(f.wheel, f.mode, f.magnitude_Nm);
       if (mode == CouplingMode::kLockStep) {
         m.advance(env.sample(m.state(), m.t_s()), t_next);
       } else {

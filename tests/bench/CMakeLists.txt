@@ -24,3 +24,8 @@ target_compile_definitions(gost_profile PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_
 add_executable(environment_bench environment_bench.cpp)
 target_link_libraries(environment_bench PRIVATE cs_models Threads::Threads)
 target_compile_definitions(environment_bench PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# adcs_bench: one satellite's full ADCS per simulated second against orbit-only (docs/benchmark.md "ADCS cost").
+add_executable(adcs_bench adcs_bench.cpp)
+target_link_libraries(adcs_bench PRIVATE cs_sim)
+target_compile_definitions(adcs_bench PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

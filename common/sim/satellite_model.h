@@ -1,0 +1,39 @@
+// One satellite as the lock-step run integrates it, the same in the satellite process and in the
+// single-process reference: the orbit (SatelliteOrbitModel) and, for a satellite with an inertia, its
+// attitude, wheels, sensors and ADCS (SatelliteAttitude). One step: the failures of step k are applied, the
+// orbit is integrated with the attitude of t_k held in LVLH (drag), then the attitude with the orbit's states
+// at both ends (ARCHITECTURE.md "Time", "Coupling"; adcs/satellite_attitude.h).
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "adcs/satellite_attitude.h"
+#include "models/satellite_orbit_model.h"
+#include "scenario/scenario.h"
+
+namespace cs {
+
+class SatelliteModel {
+ public:
+  SatelliteModel(const Scenario& sc, const SatelliteSpec& spec, const EnvironmentConfig& env);
+
+  // Failure of a wheel (1-based) from step k on: "" when applied, else why not.
+  std::string apply_failure(int wheel_1based, WheelFailureMode mode, double magnitude);
+  void advance(const EnvironmentSampleData& sample_at_tk, double t_next_s);
+  void advance_continuous(const EnvironmentModels& env, double t_next_s);  // orbit-only reference mode
+
+  double t_s() const { return orbit_.t_s(); }
+  StateVector state() const { return orbit_.state(); }
+  Quat q_body_to_eci() const;
+  Vec3 omega_body_rad_s() const;
+  long rhs_evaluations() const { return orbit_.rhs_evaluations(); }
+  const SatelliteAttitude* attitude() const { return attitude_.get(); }
+  std::optional<AttitudeTelemetry> telemetry() const;
+
+ private:
+  SatelliteOrbitModel orbit_;
+  std::unique_ptr<SatelliteAttitude> attitude_;
+};
+
+}  // namespace cs
