@@ -2,8 +2,8 @@
 # 4.58 deg field, 48 km swath) on a sun-synchronous 600 km orbit, with a GE pyramid of four reaction wheels
 # and magnetorquers; two scanning routes with a 20 deg roll slew between them.
 #
-# Issue 5 groundwork: the attitude hardware, ADCS and failure keys below are loaded and validated, but the
-# services do not use them yet — this run still holds the attitude fixed in LVLH, as every scenario does today.
+# The satellite process integrates the attitude with its wheels and runs the ADCS below at its own periods;
+# failures come from `failures:` (below) or from `constellation inject` while the run goes on (docs/adcs.md).
 #
 # Every key is described in docs/scenario-reference.md ("Attitude hardware and ADCS", "failures").
 
@@ -78,28 +78,33 @@ satellites:
       magnetic_period_s: 2           # T_u^m
       distribution: {rho: 0.5, phi_rho_1_s: 0.01, mu_rho_1_s: 0.1}   # tuning law, eq. 5-6
       attitude_law:
-        # Eq. 12, untuned starting point (the defaults): omega_n = 0.1 rad/s, zeta = 0.7 at T_u = 2 s.
-        b: [0, 0, 0]
-        c: [-7, -7, -7]
-        k_1_s2: [0.01, 0.01, 0.01]
-        p: [8, 8, 8]
+        # Eq. 12 with b = 1 (g integrates ε) plus the rate term K_ω (docs/adcs.md "Tuning"): a PID on the
+        # angle with m̃ = −K P δφ − K_ω δω − K c Σ δφ, i.e. K P = 0.04 1/s² (ω_n = 0.2 rad/s), K_ω = 0.32 1/s
+        # (ζ = 0.8) and an integral K c / T_u = 0.0016 1/s³, which removes the gravity-gradient offset. The eq.
+        # 12 lead law alone (b = 0, c = −7, K = 0.01, P = 8, the defaults) leaves 4e-4…1e-3 deg of offset.
+        b: [1, 1, 1]
+        c: [0.08, 0.08, 0.08]
+        k_1_s2: [0.04, 0.04, 0.04]
+        p: [1, 1, 1]
         filter_time_constant_s: 0
-        rate_damping_1_s: [0, 0, 0]
+        rate_damping_1_s: [0.32, 0.32, 0.32]
       friction_observer: {time_constant_s: 2}   # critically damped eq. 9 at T_q = 0.1 s
       unloading: {dump_impulse_Nms: 0.005}      # ΔI^m per T_u^m
       guidance:
         mode: scan
         max_rate_deg_s: 1.2          # ω^m
         max_accel_deg_s2: 0.1        # ε^m
-        # Illustrative routes (MODELS.md §10 does not give the paper's route parameters): a slow along-track
-        # pitch sweep at roll -10 deg, then the 20 deg roll slew, then the same sweep at roll +10 deg.
+        # Two strip routes (MODELS.md §10 does not give the paper's route parameters): the orbit motion sweeps
+        # the swath along track while the roll offset picks the strip, -10 deg then +10 deg with a slow roll
+        # drift, and the 20 deg roll slew between them at the limits above.
         segments:
-          - {start_s: 600, duration_s: 600, euler_lvlh_deg: [-10, -15, 0], rate_deg_s: [0, 0.05, 0]}
-          - {start_s: 1500, duration_s: 600, euler_lvlh_deg: [10, -15, 0], rate_deg_s: [0, 0.05, 0]}
+          - {start_s: 600, duration_s: 600, euler_lvlh_deg: [-10, 0, 0], rate_deg_s: [0.002, 0, 0]}
+          - {start_s: 1500, duration_s: 600, euler_lvlh_deg: [10, 0, 0], rate_deg_s: [-0.002, 0, 0]}
       failure_detection: command-only   # or observer: also detect a wheel that does not respond
 
-# Scheduled wheel failures (wheels are numbered 1..4 as in the paper). For example, lose the pair (1, 3) — from
-# different original pairs, so the scan can still be followed — before the second route:
+# Scheduled wheel failures (wheels are numbered 1..4 as in the paper). For example, lose the pair (1, 3) —
+# whose surviving pair (2, 4) spans the roll axis, so the routes can still be followed — before the second
+# route:
 # failures:
 #   - {at_s: 1300, satellite: survey, wheel: 1, mode: off}
 #   - {at_s: 1300, satellite: survey, wheel: 3, mode: stuck}

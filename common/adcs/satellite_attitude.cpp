@@ -27,6 +27,17 @@ struct OrbitHermite {
   }
 };
 
+// The orbit state dt ahead by the two-body Taylor series to second order (for the LVLH frame of a
+// feed-forward reference only: over 2 s it is within millimetres).
+StateVector two_body_ahead(const StateVector& s, double dt, double mu) {
+  const double r = s.r_m.norm();
+  const Vec3 a = -mu / (r * r * r) * s.r_m;
+  StateVector out;
+  out.r_m = s.r_m + s.v_m_s * dt + 0.5 * a * dt * dt;
+  out.v_m_s = s.v_m_s + a * dt;
+  return out;
+}
+
 double tick_time(long i, double period_s) { return static_cast<double>(i) * period_s; }
 
 // True when tick i of `period_s` falls at t (within rounding of the products k·dt and i·T).
@@ -85,7 +96,7 @@ AdcsReference to_reference(const GuidanceReference& g) {
 
 SatelliteAttitude::SatelliteAttitude(const SatelliteSpec& spec, double mu_m3_s2, std::uint64_t run_seed,
                                      double t0_s, const StateVector& orbit0_eci)
-    : spec_(spec) {
+    : spec_(spec), mu_(mu_m3_s2) {
   if (!spec.inertia_kg_m2) throw std::invalid_argument("SatelliteAttitude: '" + spec.id + "' has no inertia");
   AttitudeDynamics dyn(*spec.inertia_kg_m2, cluster_of(spec), mu_m3_s2);
   const WheelModelSettings& ws = dyn.wheels().settings();
@@ -133,8 +144,16 @@ void SatelliteAttitude::run_events(double t, const StateVector& orbit, const Env
     ++next_m_;
   }
   if (due(next_u_, control_period_s_, t)) {
+    // The plan is known ahead: the feed-forward acceleration is the reference's mean over the coming period,
+    // (ω^p(t + T_u) − ω^p(t)) / T_u, so that the held command reproduces the reference rate at the next
+    // sample even when a slew starts or stops between two samples (a plain ε^p(t) would lag by up to T_u).
     const GuidanceReference g = guidance_->at(t, orbit);
-    adcs_->control_step(to_reference(g), magnetic_tick);
+    const double T = control_period_s_;
+    const GuidanceReference g1 = guidance_->at(t + T, two_body_ahead(orbit, T, mu_));
+    const Quat ref1_to_ref0 = g.reference_to_eci.conjugate() * g1.reference_to_eci;
+    AdcsReference ref = to_reference(g);
+    ref.eps_ref_rad_s2 = (ref1_to_ref0 * g1.omega_ref_rad_s - g.omega_ref_rad_s) / T;
+    adcs_->control_step(ref, magnetic_tick);
     ++next_u_;
   }
   if (wheel_tick) adcs_->wheel_period_step();

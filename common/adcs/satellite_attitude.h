@@ -73,6 +73,7 @@ class SatelliteAttitude {
   void run_events(double t_s, const StateVector& orbit_eci, const EnvironmentSampleData& sample);
 
   SatelliteSpec spec_;
+  double mu_;
   std::unique_ptr<AttitudePropagator> prop_;
   std::unique_ptr<SensorSuite> sensors_;
   std::unique_ptr<Guidance> guidance_;

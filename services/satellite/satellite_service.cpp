@@ -1,4 +1,6 @@
-// Lock-step loop of one satellite over DDS; the physics is SatelliteOrbitModel (no DDS in it).
+// Lock-step loop of one satellite over DDS; the physics is SatelliteOrbitModel and, for a satellite with an
+// inertia, SatelliteAttitude (attitude dynamics, wheels, sensors, ADCS) — no DDS in either. Failures of step
+// k come inside the grant covering k and are applied before k is integrated (ARCHITECTURE.md "Time").
 #include "satellite_service.h"
 
 #include <chrono>
@@ -11,6 +13,7 @@
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 
+#include "AdcsTelemetryPubSubTypes.h"
 #include "EnvironmentModelPubSubTypes.h"
 #include "EnvironmentSamplePubSubTypes.h"
 #include "SatelliteStatePubSubTypes.h"
@@ -19,7 +22,7 @@
 #include "dds/service_node.h"
 #include "dds/topic_names.h"
 #include "digest/state_digest.h"
-#include "models/satellite_orbit_model.h"
+#include "sim/satellite_model.h"
 #include "process/shutdown_signal.h"
 #include "scenario/scenario_loader.h"
 
@@ -61,6 +64,10 @@ class SatelliteService : public fdds::DataReaderListener {
     auto& d = node_.dds();
     state_writer_ = d.writer(d.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic),
                              dds::stream_writer_qos());
+    if (spec_.inertia_kg_m2) {
+      telemetry_writer_ = d.writer(
+          d.topic<constellation::AdcsTelemetryPubSubType>(dds::kAdcsTelemetryTopic), dds::stream_writer_qos());
+    }
     sample_reader_ =
         d.reader(d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
                  dds::stream_reader_qos(1), dds::satellite_partition(o.run_id, o.sat_id), this);
@@ -174,8 +181,7 @@ class SatelliteService : public fdds::DataReaderListener {
       fdds::SubscriptionMatchedStatus rcm;
       node_.run_control_reader()->get_subscription_matched_status(rcm);
       if (have_model_ && pm.current_count >= 1 && sm.current_count >= 1 && rcm.current_count >= 1) {
-        model_ = std::make_unique<SatelliteOrbitModel>(spacecraft(), env_, sc_.integrator, 0.0,
-                                                       initial_state_eci(sc_, spec_));
+        model_ = std::make_unique<SatelliteModel>(sc_, spec_, env_);
         // Matching is done: from now on only data and grants wake the loop.
         waitset_.detach_condition(*writer_cond_);
         waitset_.detach_condition(*model_cond_);
@@ -200,15 +206,6 @@ class SatelliteService : public fdds::DataReaderListener {
     return 0;
   }
 
-  SpacecraftConfig spacecraft() const {
-    SpacecraftConfig c;
-    c.id = spec_.id;
-    c.mass_kg = spec_.mass_kg;
-    c.aero = spec_.aero;
-    c.q_body_to_lvlh = spec_.q_body_to_lvlh;
-    return c;
-  }
-
   void publish_state() {
     const StateVector s = model_->state();
     const Quat q = model_->q_body_to_eci();
@@ -225,6 +222,74 @@ class SatelliteService : public fdds::DataReaderListener {
                 state_msg_.q_body_to_eci().data(), state_msg_.omega_body_rad_s().data());
     jitter_.inject();
     state_writer_->write(&state_msg_);
+    if (telemetry_writer_) publish_telemetry();
+  }
+
+  void publish_telemetry() {
+    const AttitudeTelemetry tm = *model_->telemetry();
+    auto seq = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    auto wheels = [](const std::vector<int>& w) { return std::vector<std::uint16_t>(w.begin(), w.end()); };
+    constellation::AdcsTelemetry& m = telemetry_msg_;
+    m.sat_id(spec_.id);
+    m.step(k_);
+    m.t_s(model_->t_s());
+    m.attitude_error_rad(dds::to_array(tm.attitude_error_rad));
+    m.rate_error_rad_s(dds::to_array(tm.rate_error_rad_s));
+    m.wheel_speed_rad_s(seq(tm.wheel_speed_rad_s));
+    m.wheel_momentum_Nms(seq(tm.wheel_momentum_Nms));
+    m.wheel_command_Nm(seq(tm.wheel_command_Nm));
+    m.wheel_torque_Nm(seq(tm.wheel_torque_Nm));
+    m.friction_estimate_Nm(seq(tm.friction_estimate_Nm));
+    m.cluster_momentum_body_Nms(dds::to_array(tm.cluster_momentum_body_Nms));
+    m.required_torque_body_Nm(dds::to_array(tm.required_torque_body_Nm));
+    m.dipole_Am2(dds::to_array(tm.dipole_body_Am2));
+    m.mode(tm.mode);
+    m.guidance_phase(tm.guidance_phase.substr(0, 32));
+    m.active_wheels(wheels(tm.active_wheels));
+    m.detected_wheels(wheels(tm.detected_wheels));
+    m.unloading(tm.unloading);
+    if (tm.mode != last_mode_ || tm.detected_wheels != last_detected_) {
+      if (k_ > 0) {
+        std::string msg = "ADCS mode " + tm.mode + ", wheels in use:";
+        for (int w : tm.active_wheels) msg += " " + std::to_string(w);
+        if (!tm.detected_wheels.empty()) {
+          msg += "; found not responding by the friction observer:";
+          for (int w : tm.detected_wheels) msg += " " + std::to_string(w);
+        }
+        node_.publish_event(constellation::SEVERITY_INFO, "mode_change", msg, k_, model_->t_s());
+      }
+      last_mode_ = tm.mode;
+      last_detected_ = tm.detected_wheels;
+    }
+    telemetry_writer_->write(&m);
+  }
+
+  static WheelFailureMode failure_mode(constellation::FailureMode m) {
+    switch (m) {
+      case constellation::FAILURE_OFF: return WheelFailureMode::kOff;
+      case constellation::FAILURE_STUCK: return WheelFailureMode::kStuck;
+      case constellation::FAILURE_FRICTION: return WheelFailureMode::kFrictionIncrease;
+      case constellation::FAILURE_TORQUE_LIMIT: return WheelFailureMode::kTorqueLimitReduction;
+      case constellation::FAILURE_RECOVER: return WheelFailureMode::kRecover;
+    }
+    return WheelFailureMode::kRecover;
+  }
+
+  // The failures of step k that the grant covering k carries, in grant order.
+  void apply_failures_of_step() {
+    for (const auto& f : node_.grants().failures_at(k_, spec_.id)) {
+      const WheelFailureMode mode = failure_mode(f.mode());
+      const std::string what = "wheel " + std::to_string(f.wheel()) + " " + to_string(mode) +
+                               (f.request_id() ? " (request " + std::to_string(f.request_id()) + ")" : "");
+      const std::string err = model_->apply_failure(f.wheel(), mode, f.magnitude());
+      if (err.empty()) {
+        node_.publish_event(constellation::SEVERITY_WARNING, "failure_applied", what + " at step " +
+                                std::to_string(k_), k_, model_->t_s());
+      } else {
+        node_.publish_event(constellation::SEVERITY_ERROR, "failure_not_applied", what + ": " + err, k_,
+                            model_->t_s());
+      }
+    }
   }
 
   void publish_progress(ProcessPhase phase, bool final_state) {
@@ -253,8 +318,9 @@ class SatelliteService : public fdds::DataReaderListener {
       if (it == samples_.end() || !node_.grants().granted(k_)) break;
       const EnvironmentSampleData sample = dds::from_msg(it->second);
       samples_.erase(it);
-      // Failures of step k (node_.grants().failures_at(k_, id)) are applied here once wheels exist.
-      model_->advance(sample, static_cast<double>(k_ + 1) * sc_.step_s);
+      const double t_next = static_cast<double>(k_ + 1) * sc_.step_s;
+      apply_failures_of_step();
+      model_->advance(sample, t_next);
       ++k_;
       publish_state();
       if (Clock::now() - last_progress_ > std::chrono::milliseconds(200)) {
@@ -319,7 +385,11 @@ class SatelliteService : public fdds::DataReaderListener {
   std::map<std::uint64_t, constellation::EnvironmentSample> samples_;
   EnvironmentConfig env_;
   bool have_model_ = false;
-  std::unique_ptr<SatelliteOrbitModel> model_;
+  std::unique_ptr<SatelliteModel> model_;
+  fdds::DataWriter* telemetry_writer_ = nullptr;
+  constellation::AdcsTelemetry telemetry_msg_;
+  std::string last_mode_;
+  std::vector<int> last_detected_;
   constellation::SatelliteState state_msg_;
   StateDigest digest_;
   Digest32 final_digest_{};

@@ -1,0 +1,126 @@
+// Guidance of the ADCS: the reference attitude Λ^p(t), its rate ω^p and acceleration ε^p — MODELS.md §9
+// "Guidance" ([WHEELS] §2–4: slews and scanning segments within ω^m and ε^m, nadir pointing), configured by
+// GuidanceSpec / ScanSegment (scenario.h; docs/scenario-reference.md "Attitude hardware and ADCS").
+//
+// Frames: Λ^p maps reference axes to ECI (v_eci = Λ^p v_ref Λ̃^p); ω^p is the angular velocity of the
+// reference frame w.r.t. ECI and ε^p = dω^p/dt, both in reference axes (what control/attitude_law.h takes).
+// LVLH is that of math/frames.h (z radial outward, y along r × v, x = y × z): it turns about +y at
+// n = |r × v| / r².
+//
+// Modes:
+//   nadir         Λ^p = L(t) ∘ q_n, L = LVLH → ECI, q_n = the satellite's fixed `attitude` (body → LVLH).
+//   inertial-hold Λ^p = the attitude at t = 0 (by default L(0) ∘ q_n), ω^p = ε^p = 0. (At t = 0 the reference
+//                 rate steps from the LVLH rate to 0: that is the mode's definition, not a slew.)
+//   scan          Λ^p = L(t) ∘ q_rel(t); q_rel (relative to LVLH) follows a plan made at construction
+//                 (plan()): nadir (q_n) outside the segments, and during segment k (start s, duration d)
+//                 q_rel = E(e + r (t − s)), E = the 3-2-1 Euler rotation of quat_from_euler_321.
+// ω^p = q̃_rel ω_L q_rel + ω_rel and ε^p = q̃_rel ε_L q_rel − ω_rel × (q̃_rel ω_L q_rel) + ε_rel, where ω_L, ε_L
+// are the LVLH rate and its derivative in LVLH axes. ε_L is the analytic derivative of r × v / r² under
+// two-body motion (ḣ = 0): −2 (r·v)/r⁴ (r × v); the J2 / drag part of ḣ (≈ 1e-9 rad/s² at 600 km, 1e-6 of the
+// paper's ε^m) is neglected.
+//
+// Scan plan (all relative to LVLH; limits |ω_rel| ≤ ω^m, |dω_rel/dt| ≤ ε^m; attitude and rate continuous):
+//   * A segment is entered and left through ramps on its own (extended) trajectory, time-warped:
+//     q_rel = E(e + r σ(t)), with σ̇ rising linearly 0 → 1 over T_r before the join time ("ramp-in k") and
+//     falling 1 → 0 over T_r after the end ("ramp-out k"). So ω_rel = ω_seg(σ) σ̇ and
+//     ε_rel = ε_seg(σ) σ̇² + ω_seg(σ) σ̈: with the bounds |ω_seg| ≤ W = |ṙoll| + |ṗitch| + |ẏaw| and
+//     |ε_seg| ≤ E = |ṗ||ṙ| + |ẏ|(|ṙ| + |ṗ|) (exact for every attitude), T_r = W / (ε^m − E) keeps ε^m.
+//     At the join the rate equals the segment's own; at the ramp's other end the reference is at rest.
+//   * Between rest attitudes: rest-to-rest eigen-axis slews ("slew") with a trapezoidal rate profile
+//     (triangular when the angle Φ < ω^m²/ε^m): accelerate at ε^m, coast at ω^m, brake at ε^m.
+//   * Timing: a slew towards a segment ends exactly where its ramp-in starts (just in time); a slew away
+//     from a segment starts when its ramp-out ends. Between two segments the reference slews directly from
+//     the first's ramp-out to the next segment's ramp-in attitude and holds there ("hold") — the 20° roll
+//     slew between the routes of [WHEELS] §5; it returns to nadir only after the last segment. If the
+//     direct slew does not fit (or the first segment starts
+//     too early), the segment is clipped: it is joined late, at the earliest time t_j on its own time law
+//     E(e + r (t − s)) that the direct slew can reach, so the rest of the segment is followed exactly in
+//     time (warning); a segment that cannot be reached before its end is skipped (warning).
+// Segment k in phase names and warnings is 1-based (segments[k−1] of the scenario).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "math/vector_types.h"
+#include "scenario/scenario.h"
+
+namespace cs {
+
+// body → LVLH from [roll, pitch, yaw] (rad) by the 3-2-1 (z-y-x) sequence Rz(yaw) Ry(pitch) Rx(roll) — the
+// convention of `attitude: euler_lvlh_deg` and of scan segments. NOTE: the scenario loader
+// (scenario_loader.cpp read_attitude) has its own copy of this formula; keep the two equal.
+Quat quat_from_euler_321(const Vec3& roll_pitch_yaw_rad);
+// Angular velocity of that rotation in the rotated (body) axes for Euler-angle rates:
+// ω = (ṙ − ẏ sin p, ṗ cos r + ẏ sin r cos p, −ṗ sin r + ẏ cos r cos p).
+Vec3 euler_321_rates_to_omega(const Vec3& roll_pitch_yaw_rad, const Vec3& rates_rad_s);
+// dω/dt (body axes) at constant Euler-angle rates.
+Vec3 euler_321_omega_derivative(const Vec3& roll_pitch_yaw_rad, const Vec3& rates_rad_s);
+
+struct GuidanceReference {
+  Quat reference_to_eci = Quat::Identity();  // Λ^p: reference frame → ECI (defined up to sign)
+  Vec3 omega_ref_rad_s = Vec3::Zero();       // ω^p: rate of the reference frame w.r.t. ECI, reference axes
+  Vec3 eps_ref_rad_s2 = Vec3::Zero();        // ε^p = dω^p/dt, reference axes
+  std::string phase;  // "nadir", "hold", "slew", "ramp-in k", "segment k", "ramp-out k"
+};
+
+// The reference relative to LVLH (nadir and scan modes).
+struct RelativeReference {
+  Quat reference_to_lvlh = Quat::Identity();  // q_rel
+  Vec3 omega_rel_rad_s = Vec3::Zero();        // ω_rel: rate of the reference w.r.t. LVLH, reference axes
+  Vec3 eps_rel_rad_s2 = Vec3::Zero();         // dω_rel/dt, reference axes
+  std::string phase;
+};
+
+// One piece of the scan plan, valid on [start_s, end_s); consecutive phases share their boundary, the first
+// starts at 0 (and also answers for t < 0), the last ends at +infinity.
+struct GuidancePhase {
+  enum class Kind { kHold, kSlew, kRampIn, kSegment, kRampOut };
+  Kind kind = Kind::kHold;
+  std::string name;
+  double start_s = 0;
+  double end_s = 0;
+  // kHold: the attitude held; kSlew: the attitude at start_s.
+  Quat from_to_lvlh = Quat::Identity();
+  // kSlew: eigen axis (reference axes, constant), angle Φ, acceleration time t_a, peak rate (ω^m or less).
+  Vec3 slew_axis = Vec3::UnitX();
+  double slew_angle_rad = 0;
+  double slew_accel_time_s = 0;
+  double slew_peak_rate_rad_s = 0;
+  // kRampIn, kSegment, kRampOut: index into GuidanceSpec::segments (0-based), ramp time T_r and the segment
+  // parameter σ = t − start_s of the segment at the join (0, or > 0 when the segment is joined late).
+  int segment = -1;
+  double ramp_time_s = 0;
+  double join_sigma_s = 0;
+};
+
+class Guidance {
+ public:
+  // q_body_to_lvlh_nadir: the satellite's fixed `attitude`; orbit0_eci: its orbit at t = 0;
+  // q_body_to_eci_0: the attitude inertial-hold keeps (default L(orbit0) ∘ q_body_to_lvlh_nadir).
+  // Throws std::invalid_argument for non-positive limits.
+  Guidance(const GuidanceSpec& spec, const Quat& q_body_to_lvlh_nadir, const StateVector& orbit0_eci,
+           const std::optional<Quat>& q_body_to_eci_0 = std::nullopt);
+
+  // The reference at simulated time t_s for the satellite's orbit state at that time.
+  GuidanceReference at(double t_s, const StateVector& orbit_eci) const;
+  // The planned reference relative to LVLH (nadir and scan; throws std::logic_error in inertial-hold).
+  RelativeReference relative_at(double t_s) const;
+
+  const GuidanceSpec& spec() const { return spec_; }
+  const std::vector<GuidancePhase>& plan() const { return plan_; }  // empty in inertial-hold
+  // Where the plan could not do what the spec asks (no time to return to nadir, late join, skipped segment,
+  // a segment's own rate or acceleration beyond the limits). Empty when the plan is exact.
+  const std::vector<std::string>& plan_warnings() const { return warnings_; }
+
+ private:
+  void plan_scan();
+
+  GuidanceSpec spec_;
+  Quat q_nadir_to_lvlh_;
+  Quat q_hold_to_eci_;
+  std::vector<GuidancePhase> plan_;
+  std::vector<std::string> warnings_;
+};
+
+}  // namespace cs

@@ -1,0 +1,450 @@
+// Tests of guidance — MODELS.md §9 "Guidance" (adcs/guidance.h): nadir = LVLH ∘ attitude with the LVLH rate
+// (+y, n = √(μ/a³)), inertial-hold constant, the 3-2-1 Euler helper equal to the loader's, and over the whole
+// wheels-survey-600km.yaml plan and synthetic corner cases (short gaps, late joins, skipped segments,
+// three-axis rates), sampled every 0.05 s against an independently computed LVLH: attitude continuity,
+// relative rate ≤ ω^m, finite-difference relative acceleration ≤ ε^m, ω^p and ε^p equal to the finite
+// differences of Λ^p and ω^p, and the segment windows followed exactly.
+#include "adcs/guidance.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "math/frames.h"
+#include "math/kepler.h"
+#include "scenario/scenario_loader.h"
+
+namespace cs {
+namespace {
+
+constexpr double kMu = 3.986004418e14;
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDt = 0.05;  // sampling step of the trajectory checks
+
+Quat lvlh_to_eci(const StateVector& s) { return Quat(Mat3(eci_to_lvlh(s.r_m, s.v_m_s).transpose())); }
+
+// Rotation vector (angle · axis) of a unit quaternion, the short way round.
+Vec3 rotation_vector(Quat q) {
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  const double s = q.vec().norm();
+  if (s == 0) return Vec3::Zero();
+  return q.vec() * (2.0 * std::atan2(s, q.w()) / s);
+}
+
+double angle_between(const Quat& a, const Quat& b) { return rotation_vector(a.conjugate() * b).norm(); }
+
+StateVector orbit0(double altitude_m, double e = 0.0) {
+  KeplerElements el;
+  el.a_m = 6371e3 + altitude_m;
+  el.e = e;
+  el.i_rad = 97.8 * kDeg;
+  el.raan_rad = 0.4;
+  el.argp_rad = 0.3;
+  el.true_anomaly_rad = 0.2;
+  return elements_to_eci(el, kMu);
+}
+
+// ---- Euler helper
+// ------------------------------------------------------------------------------------------
+
+TEST(Guidance, EulerHelperIsTheLoadersConvention) {
+  const std::string yaml =
+      "name: t\nepoch: 2012-01-01T00:00:00Z\nstep_s: 1\nduration_s: 100\nsatellites:\n"
+      "  - id: a\n    mass_kg: 250\n    attitude: {euler_lvlh_deg: [10, -20, 30]}\n"
+      "    orbit:\n      elements: {altitude_m: 600e3, i_deg: 97.8}\n";
+  const Scenario sc = load_scenario_text(yaml, "euler.yaml");
+  const Quat q = quat_from_euler_321(Vec3(10, -20, 30) * kDeg);
+  EXPECT_EQ(q.coeffs(), sc.satellites[0].q_body_to_lvlh.coeffs());
+  // Body x after roll only stays x; yaw only turns body x towards LVLH y.
+  EXPECT_LT((quat_from_euler_321(Vec3(0.3, 0, 0)) * Vec3::UnitX() - Vec3::UnitX()).norm(), 1e-16);
+  EXPECT_LT((quat_from_euler_321(Vec3(0, 0, M_PI / 2)) * Vec3::UnitX() - Vec3::UnitY()).norm(), 1e-15);
+}
+
+TEST(Guidance, EulerRatesGiveTheBodyRateAndItsDerivative) {
+  const Vec3 a0 = Vec3(12, -35, 70) * kDeg;
+  const Vec3 rate = Vec3(0.3, -0.7, 0.45) * kDeg;
+  const double h = 1e-3;
+  for (double t : {0.0, 40.0, 133.0}) {
+    const Vec3 a = a0 + rate * t;
+    const Vec3 w_fd =
+        rotation_vector(quat_from_euler_321(a - rate * h).conjugate() * quat_from_euler_321(a + rate * h)) /
+        (2 * h);
+    EXPECT_LT((w_fd - euler_321_rates_to_omega(a, rate)).norm(), 1e-12);
+    const Vec3 wdot_fd =
+        (euler_321_rates_to_omega(a + rate * h, rate) - euler_321_rates_to_omega(a - rate * h, rate)) /
+        (2 * h);
+    EXPECT_LT((wdot_fd - euler_321_omega_derivative(a, rate)).norm(), 1e-12);
+  }
+}
+
+// ---- nadir and inertial hold
+// -------------------------------------------------------------------------------
+
+TEST(Guidance, NadirWithIdentityIsLvlhTurningAboutPlusY) {
+  const StateVector s0 = orbit0(600e3);
+  const Guidance g(GuidanceSpec{}, Quat::Identity(), s0);
+  const double n = std::sqrt(kMu / std::pow(6971e3, 3));
+  for (double t : {0.0, 10.0, 1000.0, 5000.0}) {
+    const StateVector s = kepler_propagate(s0, t, kMu);
+    const GuidanceReference r = g.at(t, s);
+    EXPECT_EQ(r.phase, "nadir");
+    EXPECT_LT(angle_between(r.reference_to_eci, lvlh_to_eci(s)), 1e-15);
+    EXPECT_LT((r.omega_ref_rad_s - Vec3(0, n, 0)).norm(), 1e-12 * n);
+    EXPECT_LT(r.eps_ref_rad_s2.norm(), 1e-15 * n * n);
+  }
+  EXPECT_TRUE(g.plan_warnings().empty());
+}
+
+TEST(Guidance, NadirWithAnAttitudeOffset) {
+  const StateVector s0 = orbit0(600e3);
+  const Quat qn = quat_from_euler_321(Vec3(5, -3, 10) * kDeg);
+  const Guidance g(GuidanceSpec{}, qn, s0);
+  const StateVector s = kepler_propagate(s0, 321.0, kMu);
+  const GuidanceReference r = g.at(321.0, s);
+  const Vec3 w_lvlh = eci_to_lvlh(s.r_m, s.v_m_s) * lvlh_angular_velocity_eci(s.r_m, s.v_m_s);
+  EXPECT_LT(angle_between(r.reference_to_eci, lvlh_to_eci(s) * qn), 1e-15);
+  EXPECT_LT((r.omega_ref_rad_s - qn.conjugate() * w_lvlh).norm(), 1e-18);
+}
+
+TEST(Guidance, NadirOnAnEccentricOrbitMatchesFiniteDifferences) {
+  const StateVector s0 = orbit0(600e3, 0.1);
+  const Guidance g(GuidanceSpec{}, quat_from_euler_321(Vec3(20, 10, -5) * kDeg), s0);
+  const double h = 0.05;
+  double eps_max = 0;
+  for (double t = 0; t < 6000; t += 250) {
+    const GuidanceReference rm = g.at(t - h, kepler_propagate(s0, t - h, kMu));
+    const GuidanceReference r = g.at(t, kepler_propagate(s0, t, kMu));
+    const GuidanceReference rp = g.at(t + h, kepler_propagate(s0, t + h, kMu));
+    const Vec3 w_fd = rotation_vector(rm.reference_to_eci.conjugate() * rp.reference_to_eci) / (2 * h);
+    EXPECT_LT((w_fd - r.omega_ref_rad_s).norm(), 1e-12) << t;
+    const Vec3 e_fd = (rp.omega_ref_rad_s - rm.omega_ref_rad_s) / (2 * h);
+    EXPECT_LT((e_fd - r.eps_ref_rad_s2).norm(), 1e-13) << t;
+    eps_max = std::max(eps_max, r.eps_ref_rad_s2.norm());
+  }
+  EXPECT_GT(eps_max, 1e-7);  // ≈ 2 n² e: the check above is not vacuous
+}
+
+TEST(Guidance, InertialHoldIsConstant) {
+  const StateVector s0 = orbit0(600e3);
+  const Quat qn = quat_from_euler_321(Vec3(0, 20, 0) * kDeg);
+  GuidanceSpec spec;
+  spec.mode = GuidanceMode::kInertialHold;
+  const Guidance g(spec, qn, s0);
+  const Quat expected = lvlh_to_eci(s0) * qn;
+  for (double t : {0.0, 1.0, 500.0, 5000.0}) {
+    const GuidanceReference r = g.at(t, kepler_propagate(s0, t, kMu));
+    EXPECT_EQ(r.phase, "hold");
+    EXPECT_LT(angle_between(r.reference_to_eci, expected), 1e-15);
+    EXPECT_EQ(r.omega_ref_rad_s, Vec3::Zero());
+    EXPECT_EQ(r.eps_ref_rad_s2, Vec3::Zero());
+  }
+  EXPECT_TRUE(g.plan().empty());
+  EXPECT_THROW(g.relative_at(0), std::logic_error);
+  const Quat q0 = quat_from_euler_321(Vec3(1, 2, 3));
+  const Guidance g2(spec, qn, s0, q0);
+  EXPECT_LT(angle_between(g2.at(77, kepler_propagate(s0, 77, kMu)).reference_to_eci, q0), 1e-15);
+}
+
+TEST(Guidance, RejectsNonPositiveLimits) {
+  GuidanceSpec spec;
+  spec.max_rate_rad_s = 0;
+  EXPECT_THROW(Guidance(spec, Quat::Identity(), orbit0(600e3)), std::invalid_argument);
+  spec.max_rate_rad_s = 0.01;
+  spec.max_accel_rad_s2 = -1;
+  EXPECT_THROW(Guidance(spec, Quat::Identity(), orbit0(600e3)), std::invalid_argument);
+}
+
+// ---- trajectory checks
+// -------------------------------------------------------------------------------------
+
+struct Sample {
+  double t_s = 0;
+  GuidanceReference ref;
+  Quat q_rel = Quat::Identity();  // reference → LVLH, from Λ^p and an independently computed LVLH
+  Vec3 w_rel = Vec3::Zero();      // ω^p minus the LVLH rate, reference axes
+};
+
+Sample sample(const Guidance& g, const StateVector& s0, double t) {
+  const StateVector s = kepler_propagate(s0, t, kMu);
+  Sample out;
+  out.t_s = t;
+  out.ref = g.at(t, s);
+  out.q_rel = lvlh_to_eci(s).conjugate() * out.ref.reference_to_eci;
+  const Vec3 w_lvlh = eci_to_lvlh(s.r_m, s.v_m_s) * lvlh_angular_velocity_eci(s.r_m, s.v_m_s);
+  out.w_rel = out.ref.omega_ref_rad_s - out.q_rel.conjugate() * w_lvlh;
+  return out;
+}
+
+struct Maxima {
+  double step_angle_rad = 0;        // between consecutive samples of Λ^p
+  double rel_rate_rad_s = 0;        // |ω_rel|
+  double rel_rate_jump_rad_s2 = 0;  // |ω_rel(t + dt) − ω_rel(t)| / dt
+  double fd_rel_accel_rad_s2 = 0;   // second difference of q_rel
+  double omega_fd_error_rad_s = 0;  // |rotvec(Λ̃ᵏ Λᵏ⁺¹)/dt − ω^p(t + dt/2)|
+  double eps_fd_error_rad_s2 = 0;  // distance of (ω^pᵏ⁺¹ − ω^pᵏ)/dt outside the hull of ε^p on the step
+  double relative_mismatch_rad = 0;  // q_rel vs relative_at()
+};
+
+// Samples [0, t_end] every kDt; keeps the samples for further checks.
+Maxima check_trajectory(const Guidance& g, const StateVector& s0, double t_end,
+                        std::vector<Sample>& samples) {
+  Maxima m;
+  const int n = static_cast<int>(t_end / kDt);
+  samples.clear();
+  samples.reserve(static_cast<std::size_t>(n) + 1);
+  for (int k = 0; k <= n; ++k) samples.push_back(sample(g, s0, k * kDt));
+  Vec3 w_fd_prev = Vec3::Zero();
+  for (int k = 0; k <= n; ++k) {
+    const Sample& a = samples[static_cast<std::size_t>(k)];
+    m.rel_rate_rad_s = std::max(m.rel_rate_rad_s, a.w_rel.norm());
+    const RelativeReference rel = g.relative_at(a.t_s);
+    m.relative_mismatch_rad =
+        std::max(m.relative_mismatch_rad, angle_between(rel.reference_to_lvlh, a.q_rel));
+    if (k == n) break;
+    const Sample& b = samples[static_cast<std::size_t>(k) + 1];
+    const Sample mid = sample(g, s0, a.t_s + 0.5 * kDt);
+    m.step_angle_rad =
+        std::max(m.step_angle_rad, angle_between(a.ref.reference_to_eci, b.ref.reference_to_eci));
+    m.rel_rate_jump_rad_s2 = std::max(m.rel_rate_jump_rad_s2, (b.w_rel - a.w_rel).norm() / kDt);
+    const Vec3 w_fd = rotation_vector(a.q_rel.conjugate() * b.q_rel) / kDt;
+    if (k > 0) m.fd_rel_accel_rad_s2 = std::max(m.fd_rel_accel_rad_s2, (w_fd - w_fd_prev).norm() / kDt);
+    w_fd_prev = w_fd;
+    const Vec3 wp_fd = rotation_vector(a.ref.reference_to_eci.conjugate() * b.ref.reference_to_eci) / kDt;
+    m.omega_fd_error_rad_s = std::max(m.omega_fd_error_rad_s, (wp_fd - mid.ref.omega_ref_rad_s).norm());
+    const Vec3 e_fd = (b.ref.omega_ref_rad_s - a.ref.omega_ref_rad_s) / kDt;
+    Vec3 outside = Vec3::Zero();
+    for (int c = 0; c < 3; ++c) {
+      const double lo =
+          std::min({a.ref.eps_ref_rad_s2[c], mid.ref.eps_ref_rad_s2[c], b.ref.eps_ref_rad_s2[c]});
+      const double hi =
+          std::max({a.ref.eps_ref_rad_s2[c], mid.ref.eps_ref_rad_s2[c], b.ref.eps_ref_rad_s2[c]});
+      outside[c] = std::max({0.0, lo - e_fd[c], e_fd[c] - hi});
+    }
+    m.eps_fd_error_rad_s2 = std::max(m.eps_fd_error_rad_s2, outside.norm());
+  }
+  return m;
+}
+
+void expect_within_limits(const Guidance& g, const StateVector& s0, double t_end,
+                          std::vector<Sample>& samples, const char* what) {
+  const double w_max = g.spec().max_rate_rad_s;
+  const double e_max = g.spec().max_accel_rad_s2;
+  const Maxima m = check_trajectory(g, s0, t_end, samples);
+  const double n_orbit = lvlh_angular_velocity_eci(s0.r_m, s0.v_m_s).norm();
+  std::printf(
+      "[ %s ] step %.4g of bound, |w_rel|/w_max %.12f, rate jump/e_max %.9f, FD accel/e_max %.9f, "
+      "FD w err %.2g rad/s (bound %.2g), FD eps err %.2g rad/s^2, relative_at mismatch %.2g rad\n",
+      what, m.step_angle_rad / ((w_max + n_orbit) * kDt), m.rel_rate_rad_s / w_max,
+      m.rel_rate_jump_rad_s2 / e_max, m.fd_rel_accel_rad_s2 / e_max, m.omega_fd_error_rad_s, e_max * kDt / 4,
+      m.eps_fd_error_rad_s2, m.relative_mismatch_rad);
+  EXPECT_LE(m.step_angle_rad, (w_max + n_orbit) * kDt * (1 + 1e-9)) << what;  // no jump in Λ^p
+  EXPECT_LE(m.rel_rate_rad_s, w_max * (1 + 1e-9)) << what;
+  EXPECT_LE(m.rel_rate_jump_rad_s2, e_max * (1 + 1e-9)) << what;  // no step in the rate
+  EXPECT_LE(m.fd_rel_accel_rad_s2, e_max * (1 + 1e-6)) << what;
+  EXPECT_LE(m.omega_fd_error_rad_s, e_max * kDt / 4 + 1e-9) << what;  // ≤ Δε dt / 8 at an acceleration switch
+  EXPECT_LE(m.eps_fd_error_rad_s2, 1e-8) << what;
+  EXPECT_LE(m.relative_mismatch_rad, 1e-14) << what;
+}
+
+// Plan phases are contiguous from 0 to +inf.
+void expect_contiguous_plan(const Guidance& g) {
+  const auto& p = g.plan();
+  ASSERT_FALSE(p.empty());
+  EXPECT_EQ(p.front().start_s, 0.0);
+  EXPECT_TRUE(std::isinf(p.back().end_s));
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    EXPECT_EQ(p[i].end_s, p[i + 1].start_s) << p[i].name;
+    EXPECT_GT(p[i].end_s, p[i].start_s) << p[i].name;
+  }
+}
+
+// Every sample inside [from_s, end) of segment k is in phase "segment k" at exactly E(e + r (t − start)), and
+// no other sample is.
+void expect_segment_followed(const std::vector<Sample>& samples, const ScanSegment& sg, int k,
+                             double from_s) {
+  const std::string name = "segment " + std::to_string(k);
+  const double end_s = sg.start_s + sg.duration_s;
+  int inside = 0;
+  double worst = 0;
+  for (const Sample& s : samples) {
+    const bool in = s.t_s >= from_s && s.t_s < end_s;
+    EXPECT_EQ(s.ref.phase == name, in) << name << " at t = " << s.t_s << " phase " << s.ref.phase;
+    if (!in) continue;
+    ++inside;
+    const Quat expected = quat_from_euler_321(sg.euler_lvlh_rad + sg.rate_rad_s * (s.t_s - sg.start_s));
+    worst = std::max(worst, angle_between(s.q_rel, expected));
+  }
+  EXPECT_GT(inside, 0) << name;
+  EXPECT_LT(worst, 1e-13) << name;
+}
+
+void print_plan(const Guidance& g) {
+  for (const GuidancePhase& p : g.plan()) {
+    std::printf("    %-12s %10.4f .. %10.4f s", p.name.c_str(), p.start_s, p.end_s);
+    if (p.kind == GuidancePhase::Kind::kSlew) std::printf("  (%.4f deg)", p.slew_angle_rad / kDeg);
+    std::printf("\n");
+  }
+  for (const std::string& w : g.plan_warnings()) std::printf("    warning: %s\n", w.c_str());
+}
+
+bool has_warning(const Guidance& g, const std::string& part) {
+  for (const std::string& w : g.plan_warnings())
+    if (w.find(part) != std::string::npos) return true;
+  return false;
+}
+
+TEST(Guidance, SurveyScenarioPlanKeepsTheLimitsAndTheWindows) {
+  const Scenario sc = load_scenario(std::string(CS_SOURCE_DIR) + "/scenarios/wheels-survey-600km.yaml");
+  const SatelliteSpec& sat = sc.satellites.at(0);
+  ASSERT_TRUE(sat.adcs.has_value());
+  const GuidanceSpec& spec = sat.adcs->guidance;
+  ASSERT_EQ(spec.mode, GuidanceMode::kScan);
+  ASSERT_EQ(spec.segments.size(), 2u);
+  const StateVector s0 = initial_state_eci(sc, sat);
+  const Guidance g(spec, sat.q_body_to_lvlh, s0);
+  print_plan(g);
+  EXPECT_TRUE(g.plan_warnings().empty());
+  expect_contiguous_plan(g);
+
+  std::vector<Sample> samples;
+  expect_within_limits(g, s0, sc.duration_s, samples, "survey");
+  for (int i = 0; i < 2; ++i)
+    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s);
+  // Nadir (the satellite's `attitude`) at the start, between the routes and after the second.
+  EXPECT_EQ(samples.front().ref.phase, "nadir");
+  int nadir_between = 0, nadir_after = 0;
+  for (const Sample& s : samples) {
+    if (s.ref.phase != "nadir") continue;
+    EXPECT_LT(angle_between(s.q_rel, sat.q_body_to_lvlh), 1e-15) << s.t_s;
+    nadir_between += s.t_s > spec.segments[0].start_s && s.t_s < spec.segments[1].start_s;
+    nadir_after += s.t_s > spec.segments[1].start_s;
+  }
+  EXPECT_GT(nadir_between, 0);
+  EXPECT_GT(nadir_after, 0);
+}
+
+GuidanceSpec two_segments(double second_start_s, const Vec3& second_euler_deg) {
+  GuidanceSpec spec;
+  spec.mode = GuidanceMode::kScan;
+  ScanSegment a;
+  a.start_s = 100;
+  a.duration_s = 50;
+  a.euler_lvlh_rad = Vec3(-10, -5, 0) * kDeg;
+  a.rate_rad_s = Vec3(0, 0.1, 0) * kDeg;
+  ScanSegment b = a;
+  b.start_s = second_start_s;
+  b.euler_lvlh_rad = second_euler_deg * kDeg;
+  spec.segments = {a, b};
+  return spec;
+}
+
+TEST(Guidance, ShortGapSlewsDirectlyBetweenSegments) {
+  // Back to nadir and out again needs ≈ 41 s; the direct 20 deg slew ≈ 29 s; the gap leaves 33 s.
+  const GuidanceSpec spec = two_segments(185, Vec3(10, -5, 0));
+  const StateVector s0 = orbit0(600e3);
+  const Guidance g(spec, Quat::Identity(), s0);
+  print_plan(g);
+  EXPECT_TRUE(has_warning(g, "no time to return to nadir"));
+  EXPECT_FALSE(has_warning(g, "late"));
+  expect_contiguous_plan(g);
+  std::vector<Sample> samples;
+  expect_within_limits(g, s0, 400, samples, "short gap");
+  for (int i = 0; i < 2; ++i)
+    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s);
+  for (const Sample& s : samples) EXPECT_FALSE(s.t_s > 152 && s.t_s < 183 && s.ref.phase == "nadir") << s.t_s;
+}
+
+TEST(Guidance, TooShortGapJoinsTheSegmentLateOnItsTimeLaw) {
+  const GuidanceSpec spec = two_segments(160, Vec3(10, -5, 0));
+  const StateVector s0 = orbit0(600e3);
+  const Guidance g(spec, Quat::Identity(), s0);
+  print_plan(g);
+  ASSERT_TRUE(has_warning(g, "segment 2: no time for the slew"));
+  expect_contiguous_plan(g);
+  double join = 0;
+  for (const GuidancePhase& p : g.plan())
+    if (p.name == "segment 2") join = p.start_s;
+  EXPECT_GT(join, 160);
+  EXPECT_LT(join, 210);
+  std::vector<Sample> samples;
+  expect_within_limits(g, s0, 400, samples, "late join");
+  expect_segment_followed(samples, spec.segments[0], 1, spec.segments[0].start_s);
+  expect_segment_followed(samples, spec.segments[1], 2, std::ceil(join / kDt) * kDt);
+}
+
+TEST(Guidance, SegmentAtTimeZeroIsJoinedLate) {
+  GuidanceSpec spec;
+  spec.mode = GuidanceMode::kScan;
+  ScanSegment a;
+  a.start_s = 0;
+  a.duration_s = 120;
+  a.euler_lvlh_rad = Vec3(15, 0, 0) * kDeg;
+  a.rate_rad_s = Vec3(0, 0, 0.2) * kDeg;
+  spec.segments = {a};
+  const StateVector s0 = orbit0(600e3);
+  const Guidance g(spec, Quat::Identity(), s0);
+  print_plan(g);
+  EXPECT_TRUE(has_warning(g, "late"));
+  expect_contiguous_plan(g);
+  EXPECT_EQ(g.plan().front().name, "slew");
+  std::vector<Sample> samples;
+  expect_within_limits(g, s0, 300, samples, "segment at t = 0");
+}
+
+TEST(Guidance, UnreachableSegmentIsSkipped) {
+  GuidanceSpec spec = two_segments(151, Vec3(40, 0, 0));
+  spec.segments[1].duration_s = 2;
+  const StateVector s0 = orbit0(600e3);
+  const Guidance g(spec, Quat::Identity(), s0);
+  print_plan(g);
+  EXPECT_TRUE(has_warning(g, "segment 2 (151 s to 153 s) cannot be reached"));
+  for (const GuidancePhase& p : g.plan()) EXPECT_NE(p.name, "segment 2");
+  expect_contiguous_plan(g);
+  std::vector<Sample> samples;
+  expect_within_limits(g, s0, 300, samples, "skipped");
+}
+
+TEST(Guidance, ThreeAxisRatesKeepTheLimits) {
+  GuidanceSpec spec;
+  spec.mode = GuidanceMode::kScan;
+  ScanSegment a;
+  a.start_s = 200;
+  a.duration_s = 100;
+  a.euler_lvlh_rad = Vec3(5, 30, -20) * kDeg;
+  a.rate_rad_s = Vec3(0.3, 0.4, 0.5) * kDeg;
+  ScanSegment b;
+  b.start_s = 500;
+  b.duration_s = 80;
+  b.euler_lvlh_rad = Vec3(-25, -10, 40) * kDeg;
+  b.rate_rad_s = Vec3(-0.5, 0.2, -0.3) * kDeg;
+  spec.segments = {a, b};
+  const StateVector s0 = orbit0(500e3);
+  const Quat qn = quat_from_euler_321(Vec3(0, 0, 10) * kDeg);  // a yawed nadir attitude
+  const Guidance g(spec, qn, s0);
+  print_plan(g);
+  EXPECT_TRUE(g.plan_warnings().empty());
+  expect_contiguous_plan(g);
+  std::vector<Sample> samples;
+  expect_within_limits(g, s0, 800, samples, "three-axis");
+  for (int i = 0; i < 2; ++i)
+    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s);
+}
+
+TEST(Guidance, WarnsWhenASegmentItselfExceedsTheRateLimit) {
+  GuidanceSpec spec;
+  spec.mode = GuidanceMode::kScan;
+  ScanSegment a;
+  a.start_s = 200;
+  a.duration_s = 10;
+  a.rate_rad_s = Vec3(1.0, 1.0, 1.0) * kDeg;  // each ≤ 1.2 deg/s as the loader checks, |ω| > 1.2 deg/s
+  spec.segments = {a};
+  const Guidance g(spec, Quat::Identity(), orbit0(600e3));
+  EXPECT_TRUE(has_warning(g, "segment 1: its own rate reaches"));
+}
+
+}  // namespace
+}  // namespace cs
