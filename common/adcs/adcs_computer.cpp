@@ -76,12 +76,20 @@ Eigen::VectorXd AdcsComputer::friction_estimate_Nm() const {
 }
 
 void AdcsComputer::notify_failure(int wheel, WheelFailureMode mode, double magnitude) {
-  if (wheel < 0 || wheel >= n_) throw std::out_of_range("AdcsComputer: no wheel " + std::to_string(wheel + 1));
+  if (wheel < 0 || wheel >= n_)
+    throw std::out_of_range("AdcsComputer: no wheel " + std::to_string(wheel + 1));
   switch (mode) {
-    case WheelFailureMode::kOff: use_[wheel] = WheelUse::kCommandedOff; break;
-    case WheelFailureMode::kStuck: use_[wheel] = WheelUse::kCommandedStuck; break;
-    case WheelFailureMode::kTorqueLimitReduction: torque_limit_told_Nm_[wheel] = magnitude; break;
-    case WheelFailureMode::kFrictionIncrease: break;  // the observer estimates it (eq. 9)
+    case WheelFailureMode::kOff:
+      use_[wheel] = WheelUse::kCommandedOff;
+      break;
+    case WheelFailureMode::kStuck:
+      use_[wheel] = WheelUse::kCommandedStuck;
+      break;
+    case WheelFailureMode::kTorqueLimitReduction:
+      torque_limit_told_Nm_[wheel] = magnitude;
+      break;
+    case WheelFailureMode::kFrictionIncrease:
+      break;  // the observer estimates it (eq. 9)
     case WheelFailureMode::kRecover:
       use_[wheel] = WheelUse::kUsable;
       torque_limit_told_Nm_[wheel] = -1.0;

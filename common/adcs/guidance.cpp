@@ -185,10 +185,9 @@ void Guidance::plan_scan() {
     plan_.push_back(p);
   };
 
-  Quat rest_q = qn;       // where the reference is at rest before the next segment
-  bool at_nadir = true;   // rest_q is the nadir attitude
-  double rest_from = 0;   // ... from this time on
-  int last_segment = -1;  // the last segment actually planned
+  Quat rest_q = qn;      // where the reference is at rest before the next segment
+  bool at_nadir = true;  // rest_q is the nadir attitude
+  double rest_from = 0;  // ... from this time on
   for (std::size_t idx = 0; idx < spec_.segments.size(); ++idx) {
     const int i = static_cast<int>(idx);
     const ScanSegment& sg = spec_.segments[idx];
@@ -296,7 +295,6 @@ void Guidance::plan_scan() {
     rest_q = segment_attitude(sg, sg.duration_s + 0.5 * ramp_s);
     rest_from = seg_end + ramp_s;
     at_nadir = false;
-    last_segment = i;
   }
   if (!at_nadir) {
     const SlewShape s1 = plan_slew(rest_q, qn, w_max, e_max);

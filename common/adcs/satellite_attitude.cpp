@@ -107,7 +107,8 @@ SatelliteAttitude::SatelliteAttitude(const SatelliteSpec& spec, double mu_m3_s2,
   adcs_ = std::make_unique<AdcsComputer>(spec);
   const int n = spec.wheels->size();
   sensors_ = std::make_unique<SensorSuite>(spec.sensors, n, sensor_seed(run_seed, spec.id));
-  guidance_ = std::make_unique<Guidance>(spec.adcs->guidance, spec.q_body_to_lvlh, orbit0_eci, s0.q_body_to_eci);
+  guidance_ =
+      std::make_unique<Guidance>(spec.adcs->guidance, spec.q_body_to_lvlh, orbit0_eci, s0.q_body_to_eci);
   star_period_s_ = spec.sensors.star_tracker_period_s;
   wheel_period_s_ = spec.sensors.wheel_speed_period_s;
   control_period_s_ = spec.adcs->period_s;
@@ -120,7 +121,11 @@ SatelliteAttitude::SatelliteAttitude(const SatelliteSpec& spec, double mu_m3_s2,
 
 std::string SatelliteAttitude::apply_failure(int wheel_1based, WheelFailureMode mode, double magnitude) {
   std::string err = prop_->apply_wheel_failure(wheel_1based, mode, magnitude);
-  if (err.empty() && adcs_) adcs_->notify_failure(wheel_1based - 1, mode, magnitude);
+  // With failure_detection: observer the spacecraft is not told of failures — its observers must find them —
+  // but it is told of a recovery (a ground command putting the wheel back into use).
+  const bool told = spec_.adcs && (spec_.adcs->failure_detection == FailureDetection::kCommandOnly ||
+                                   mode == WheelFailureMode::kRecover);
+  if (err.empty() && adcs_ && told) adcs_->notify_failure(wheel_1based - 1, mode, magnitude);
   return err;
 }
 
@@ -184,7 +189,8 @@ void SatelliteAttitude::advance(const StateVector& orbit_k_eci, double t_next_s,
       in.dipole_body_Am2 = adcs_->dipole_body_Am2();
     }
     if (aero) {
-      // Air velocity relative to the body, in body axes: wind = ω_E × r − v; the flow meets the body at −wind.
+      // Air velocity relative to the body, in body axes: wind = ω_E × r − v; the flow meets the body at
+      // −wind.
       const Mat3 eci_to_body = prop_->state().q_body_to_eci.toRotationMatrix().transpose();
       const Vec3 v_rel_body = eci_to_body * (-sample_k.wind_eci_m_s);
       in.disturbance_body_Nm = aero_loads_body(spec_.aero, sample_k.density_kg_m3, v_rel_body).torque_body_Nm;

@@ -34,12 +34,13 @@ struct AttitudeTelemetry {
   double t_s = 0;
   Vec3 attitude_error_rad = Vec3::Zero();  // δφ: rotation vector of the body frame from the reference, body
   Vec3 rate_error_rad_s = Vec3::Zero();    // δω = ω − C^e ω^p, body
-  Eigen::VectorXd wheel_speed_rad_s, wheel_momentum_Nms, wheel_command_Nm, wheel_torque_Nm, friction_estimate_Nm;
+  Eigen::VectorXd wheel_speed_rad_s, wheel_momentum_Nms, wheel_command_Nm, wheel_torque_Nm,
+      friction_estimate_Nm;
   Vec3 dipole_body_Am2 = Vec3::Zero();
   Vec3 required_torque_body_Nm = Vec3::Zero();  // M^r of the last control period
   Vec3 cluster_momentum_body_Nms = Vec3::Zero();
-  std::string mode;             // allocation mode ("4-wheel", …) or "free" (no ADCS)
-  std::string guidance_phase;   // "nadir", "slew", "segment 1", …
+  std::string mode;                  // allocation mode ("4-wheel", …) or "free" (no ADCS)
+  std::string guidance_phase;        // "nadir", "slew", "segment 1", …
   std::vector<int> active_wheels;    // 1-based, usable by the ADCS
   std::vector<int> detected_wheels;  // 1-based, dropped by the observer's own detection
   bool unloading = false;
@@ -55,8 +56,9 @@ class SatelliteAttitude {
   void advance(const StateVector& orbit_k_eci, double t_next_s, const StateVector& orbit_next_eci,
                const EnvironmentSampleData& sample_k);
 
-  // Physical failure (the wheel) and the spacecraft is told (the ADCS reconfigures). wheel 1-based; "" when
-  // applied, else why not.
+  // Physical failure of a wheel (1-based); the spacecraft is told (the ADCS reconfigures at once) unless its
+  // adcs.failure_detection is observer, where only recoveries are told and the friction observers must find
+  // a failed wheel themselves. "" when applied, else why not.
   std::string apply_failure(int wheel_1based, WheelFailureMode mode, double magnitude);
 
   double t_s() const { return prop_->t_s(); }

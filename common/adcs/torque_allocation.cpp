@@ -7,11 +7,16 @@ namespace cs {
 
 const char* to_string(AllocationMode m) {
   switch (m) {
-    case AllocationMode::kFourWheel: return "4-wheel";
-    case AllocationMode::kThreeWheel: return "3-wheel";
-    case AllocationMode::kTwoWheelMagnetic: return "2-wheel+mtq";
-    case AllocationMode::kMagneticOnly: return "mtq-only";
-    case AllocationMode::kNone: return "none";
+    case AllocationMode::kFourWheel:
+      return "4-wheel";
+    case AllocationMode::kThreeWheel:
+      return "3-wheel";
+    case AllocationMode::kTwoWheelMagnetic:
+      return "2-wheel+mtq";
+    case AllocationMode::kMagneticOnly:
+      return "mtq-only";
+    case AllocationMode::kNone:
+      return "none";
   }
   return "?";
 }
@@ -37,7 +42,8 @@ bool full_rank(const WheelAxes& a, const std::vector<int>& idx) {
 AllocationMode allocation_mode(const AllocationGeometry& g, const std::vector<bool>& usable) {
   const std::vector<int> idx = usable_indices(usable);
   const bool mtq = g.max_dipole_Am2 > 0;
-  if (full_rank(g.axes_body, idx)) return idx.size() >= 4 ? AllocationMode::kFourWheel : AllocationMode::kThreeWheel;
+  if (full_rank(g.axes_body, idx))
+    return idx.size() >= 4 ? AllocationMode::kFourWheel : AllocationMode::kThreeWheel;
   if (idx.size() >= 2 && mtq) return AllocationMode::kTwoWheelMagnetic;
   return mtq ? AllocationMode::kMagneticOnly : AllocationMode::kNone;
 }
@@ -89,7 +95,8 @@ AllocationOutput allocate_torque(const AllocationGeometry& g, const AllocationIn
       }
       break;
     }
-    case AllocationMode::kNone: break;
+    case AllocationMode::kNone:
+      break;
   }
   return out;
 }

@@ -21,15 +21,15 @@ enum class AllocationMode { kFourWheel, kThreeWheel, kTwoWheelMagnetic, kMagneti
 const char* to_string(AllocationMode m);  // "4-wheel", "3-wheel", "2-wheel+mtq", "mtq-only", "none"
 
 struct AllocationGeometry {
-  WheelAxes axes_body;                   // 3 × n
-  bool ge_pyramid = false;               // n == 4 and the GE layout: use the tuning-function law
-  GeCluster ge;                          // its geometry (γ, canonical → body, h^m)
-  TuningLaw tuning;                      // eq. 5–6
-  double max_dipole_Am2 = 0;             // l^m; 0: no magnetorquers
+  WheelAxes axes_body;        // 3 × n
+  bool ge_pyramid = false;    // n == 4 and the GE layout: use the tuning-function law
+  GeCluster ge;               // its geometry (γ, canonical → body, h^m)
+  TuningLaw tuning;           // eq. 5–6
+  double max_dipole_Am2 = 0;  // l^m; 0: no magnetorquers
 };
 
 struct AllocationInput {
-  Vec3 required_torque_body_Nm = Vec3::Zero();     // M^r
+  Vec3 required_torque_body_Nm = Vec3::Zero();      // M^r
   Vec3 compensation_torque_body_Nm = Vec3::Zero();  // M^c of the unloading (eq. 8); 0 when not unloading
   Eigen::VectorXd wheel_momentum_Nms;               // h_p (measured), n
   Vec3 b_body_T = Vec3::Zero();                     // measured field
@@ -38,9 +38,9 @@ struct AllocationInput {
 
 struct AllocationOutput {
   AllocationMode mode = AllocationMode::kNone;
-  Eigen::VectorXd wheel_torque_Nm;           // m̃, n (0 for unusable wheels)
-  Vec3 dipole_body_Am2 = Vec3::Zero();       // only in the 2-wheel and magnetic-only modes
-  bool unloading_allowed = false;            // the mode leaves room for M^c (4 and 3 wheels)
+  Eigen::VectorXd wheel_torque_Nm;      // m̃, n (0 for unusable wheels)
+  Vec3 dipole_body_Am2 = Vec3::Zero();  // only in the 2-wheel and magnetic-only modes
+  bool unloading_allowed = false;       // the mode leaves room for M^c (4 and 3 wheels)
 };
 
 // The mode the usable set gives (without computing torques).

@@ -18,7 +18,8 @@ Vec3 plate_force(const AeroProperties& p, const AeroPlate& plate, double rho_v2,
   }
   // Eq. 5: f = −(ρV²S/m) {(1−ε) c e_v + 2ε c² n + (1−ε) η c n}.
   const double eps = p.epsilon, eta = p.eta;
-  return -(rho_v2 * plate.area_m2) * ((1.0 - eps) * c * e_v + (2.0 * eps * c * c + (1.0 - eps) * eta * c) * n);
+  return -(rho_v2 * plate.area_m2) *
+         ((1.0 - eps) * c * e_v + (2.0 * eps * c * c + (1.0 - eps) * eta * c) * n);
 }
 
 }  // namespace

@@ -14,10 +14,10 @@ struct AeroPlate {
 };
 
 struct AeroProperties {
-  double epsilon = 0.1;     // fraction of molecules reflected specularly
-  double eta = 0.1;         // ν / V
-  double body_cd = 2.2;     // drag coefficient of the central body
-  double body_area_m2 = 0;  // S0
+  double epsilon = 0.1;                           // fraction of molecules reflected specularly
+  double eta = 0.1;                               // ν / V
+  double body_cd = 2.2;                           // drag coefficient of the central body
+  double body_area_m2 = 0;                        // S0
   Vec3 body_center_of_pressure_m = Vec3::Zero();  // of the body drag, from the centre of mass, body axes
   std::vector<AeroPlate> plates;
 };

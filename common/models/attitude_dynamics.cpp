@@ -173,7 +173,8 @@ void AttitudePropagator::advance_to(double t_s, const AttitudeInputs& in) {
   if (span == 0) return;
   const long n = static_cast<long>(std::ceil(span / max_step_ * (1 - 1e-12)));
   const double h = span / static_cast<double>(n);
-  if (in.wheel_torque_command_Nm.size() != 0 && in.wheel_torque_command_Nm.size() != dynamics_.wheels().size())
+  if (in.wheel_torque_command_Nm.size() != 0 &&
+      in.wheel_torque_command_Nm.size() != dynamics_.wheels().size())
     throw std::invalid_argument("AttitudePropagator: one torque command per wheel needed");
   using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7 + kMaxWheels, 1>;
   const Eigen::VectorXd y0 = dynamics_.to_vector(state_);

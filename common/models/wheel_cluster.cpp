@@ -121,7 +121,8 @@ double WheelCluster::motor_torque_Nm(int p, double commanded_Nm, double speed_ra
   double mp = std::clamp(commanded_Nm, -lim, lim);
   const double h = wheels_[p].rotor_inertia_kgm2 * speed_rad_s;
   if (mp * h > 0) {  // drives |h| up: taper to zero at h^m
-    const double room = std::max(0.0, (wheels_[p].max_momentum_Nms - std::abs(h)) / settings_.saturation_time_s);
+    const double room =
+        std::max(0.0, (wheels_[p].max_momentum_Nms - std::abs(h)) / settings_.saturation_time_s);
     mp = std::copysign(std::min(std::abs(mp), room), mp);
   }
   return mp;

@@ -23,7 +23,8 @@ SpacecraftConfig spacecraft_of(const SatelliteSpec& spec) {
 SatelliteModel::SatelliteModel(const Scenario& sc, const SatelliteSpec& spec, const EnvironmentConfig& env)
     : orbit_(spacecraft_of(spec), env, sc.integrator, 0.0, initial_state_eci(sc, spec)) {
   if (spec.inertia_kg_m2)
-    attitude_ = std::make_unique<SatelliteAttitude>(spec, env.gravity.mu_m3_s2, sc.run.seed, 0.0, orbit_.state());
+    attitude_ =
+        std::make_unique<SatelliteAttitude>(spec, env.gravity.mu_m3_s2, sc.run.seed, 0.0, orbit_.state());
 }
 
 std::string SatelliteModel::apply_failure(int wheel_1based, WheelFailureMode mode, double magnitude) {

@@ -7,8 +7,8 @@
 
 #include "digest/state_digest.h"
 #include "models/environment_models.h"
-#include "sim/satellite_model.h"
 #include "scenario/scenario_loader.h"
+#include "sim/satellite_model.h"
 
 namespace cs {
 
@@ -43,7 +43,8 @@ SingleProcessResult run_single_process(const Scenario& sc, CouplingMode mode, co
       auto& m = *sats[i];
       // The scenario's failures of step k, in file order (as the supervisor puts them into the grants).
       for (const FailureSpec& f : sc.failures)
-        if (f.satellite == sc.satellites[i].id && failure_step(sc, f) == k) m.apply_failure(f.wheel, f.mode, f.magnitude_Nm);
+        if (f.satellite == sc.satellites[i].id && failure_step(sc, f) == k)
+          m.apply_failure(f.wheel, f.mode, f.magnitude_Nm);
       if (mode == CouplingMode::kLockStep) {
         m.advance(env.sample(m.state(), m.t_s()), t_next);
       } else {

@@ -22,9 +22,9 @@
 #include "dds/service_node.h"
 #include "dds/topic_names.h"
 #include "digest/state_digest.h"
-#include "sim/satellite_model.h"
 #include "process/shutdown_signal.h"
 #include "scenario/scenario_loader.h"
+#include "sim/satellite_model.h"
 
 namespace cs {
 namespace {
@@ -65,8 +65,8 @@ class SatelliteService : public fdds::DataReaderListener {
     state_writer_ = d.writer(d.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic),
                              dds::stream_writer_qos());
     if (spec_.inertia_kg_m2) {
-      telemetry_writer_ = d.writer(
-          d.topic<constellation::AdcsTelemetryPubSubType>(dds::kAdcsTelemetryTopic), dds::stream_writer_qos());
+      telemetry_writer_ = d.writer(d.topic<constellation::AdcsTelemetryPubSubType>(dds::kAdcsTelemetryTopic),
+                                   dds::stream_writer_qos());
     }
     sample_reader_ =
         d.reader(d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
@@ -76,7 +76,8 @@ class SatelliteService : public fdds::DataReaderListener {
     waitset_.attach_condition(node_.wake());
     rc_cond_ = &node_.run_control_reader()->get_statuscondition();
     // Matching wakes the start-up wait too (reset to data only once ready, see wait_until_ready).
-    rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+    rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available()
+                                   << fdds::StatusMask::subscription_matched());
     waitset_.attach_condition(*rc_cond_);
     model_cond_ = &model_reader_->get_statuscondition();
     model_cond_->set_enabled_statuses(fdds::StatusMask::data_available()
@@ -266,11 +267,16 @@ class SatelliteService : public fdds::DataReaderListener {
 
   static WheelFailureMode failure_mode(constellation::FailureMode m) {
     switch (m) {
-      case constellation::FAILURE_OFF: return WheelFailureMode::kOff;
-      case constellation::FAILURE_STUCK: return WheelFailureMode::kStuck;
-      case constellation::FAILURE_FRICTION: return WheelFailureMode::kFrictionIncrease;
-      case constellation::FAILURE_TORQUE_LIMIT: return WheelFailureMode::kTorqueLimitReduction;
-      case constellation::FAILURE_RECOVER: return WheelFailureMode::kRecover;
+      case constellation::FAILURE_OFF:
+        return WheelFailureMode::kOff;
+      case constellation::FAILURE_STUCK:
+        return WheelFailureMode::kStuck;
+      case constellation::FAILURE_FRICTION:
+        return WheelFailureMode::kFrictionIncrease;
+      case constellation::FAILURE_TORQUE_LIMIT:
+        return WheelFailureMode::kTorqueLimitReduction;
+      case constellation::FAILURE_RECOVER:
+        return WheelFailureMode::kRecover;
     }
     return WheelFailureMode::kRecover;
   }
@@ -283,8 +289,8 @@ class SatelliteService : public fdds::DataReaderListener {
                                (f.request_id() ? " (request " + std::to_string(f.request_id()) + ")" : "");
       const std::string err = model_->apply_failure(f.wheel(), mode, f.magnitude());
       if (err.empty()) {
-        node_.publish_event(constellation::SEVERITY_WARNING, "failure_applied", what + " at step " +
-                                std::to_string(k_), k_, model_->t_s());
+        node_.publish_event(constellation::SEVERITY_WARNING, "failure_applied",
+                            what + " at step " + std::to_string(k_), k_, model_->t_s());
       } else {
         node_.publish_event(constellation::SEVERITY_ERROR, "failure_not_applied", what + ": " + err, k_,
                             model_->t_s());

@@ -1,9 +1,11 @@
 // Tests of guidance — MODELS.md §9 "Guidance" (adcs/guidance.h): nadir = LVLH ∘ attitude with the LVLH rate
 // (+y, n = √(μ/a³)), inertial-hold constant, the 3-2-1 Euler helper equal to the loader's, and over the whole
-// wheels-survey-600km.yaml plan and synthetic corner cases (short gaps, late joins, skipped segments,
-// three-axis rates), sampled every 0.05 s against an independently computed LVLH: attitude continuity,
-// relative rate ≤ ω^m, finite-difference relative acceleration ≤ ε^m, ω^p and ε^p equal to the finite
-// differences of Λ^p and ω^p, and the segment windows followed exactly.
+// wheels-survey-600km.yaml plan and synthetic corner cases (short and long gaps, late joins, skipped
+// segments, three-axis rates), sampled every 0.05 s against an independently computed LVLH: attitude
+// continuity, relative rate ≤ ω^m, finite-difference relative acceleration ≤ ε^m, ω^p and ε^p equal to the
+// finite differences of Λ^p and ω^p, the segment windows followed exactly, and between two segments one
+// direct eigen-axis slew from the first's ramp-out to the next's ramp-in attitude and a hold there, never
+// nadir.
 #include "adcs/guidance.h"
 
 #include <gtest/gtest.h>
@@ -187,7 +189,22 @@ struct Maxima {
   double omega_fd_error_rad_s = 0;  // |rotvec(Λ̃ᵏ Λᵏ⁺¹)/dt − ω^p(t + dt/2)|
   double eps_fd_error_rad_s2 = 0;  // distance of (ω^pᵏ⁺¹ − ω^pᵏ)/dt outside the hull of ε^p on the step
   double relative_mismatch_rad = 0;  // q_rel vs relative_at()
+  int switch_steps = 0;              // steps with a switch of ε^p strictly inside (extra hull points)
 };
+
+// The instants where ε^p may jump: the plan's phase boundaries and, inside a slew, the end of the
+// acceleration t_a and the start of the braking Φ / ω_peak (= t_a when triangular) after its start. Sorted.
+std::vector<double> eps_switch_times(const Guidance& g) {
+  std::vector<double> t;
+  for (const GuidancePhase& p : g.plan()) {
+    if (p.start_s > 0) t.push_back(p.start_s);
+    if (p.kind != GuidancePhase::Kind::kSlew) continue;
+    t.push_back(p.start_s + p.slew_accel_time_s);
+    t.push_back(p.end_s - p.slew_accel_time_s);
+  }
+  std::sort(t.begin(), t.end());
+  return t;
+}
 
 // Samples [0, t_end] every kDt; keeps the samples for further checks.
 Maxima check_trajectory(const Guidance& g, const StateVector& s0, double t_end,
@@ -197,6 +214,7 @@ Maxima check_trajectory(const Guidance& g, const StateVector& s0, double t_end,
   samples.clear();
   samples.reserve(static_cast<std::size_t>(n) + 1);
   for (int k = 0; k <= n; ++k) samples.push_back(sample(g, s0, k * kDt));
+  const std::vector<double> switches = eps_switch_times(g);
   Vec3 w_fd_prev = Vec3::Zero();
   for (int k = 0; k <= n; ++k) {
     const Sample& a = samples[static_cast<std::size_t>(k)];
@@ -216,14 +234,25 @@ Maxima check_trajectory(const Guidance& g, const StateVector& s0, double t_end,
     const Vec3 wp_fd = rotation_vector(a.ref.reference_to_eci.conjugate() * b.ref.reference_to_eci) / kDt;
     m.omega_fd_error_rad_s = std::max(m.omega_fd_error_rad_s, (wp_fd - mid.ref.omega_ref_rad_s).norm());
     const Vec3 e_fd = (b.ref.omega_ref_rad_s - a.ref.omega_ref_rad_s) / kDt;
-    Vec3 outside = Vec3::Zero();
-    for (int c = 0; c < 3; ++c) {
-      const double lo =
-          std::min({a.ref.eps_ref_rad_s2[c], mid.ref.eps_ref_rad_s2[c], b.ref.eps_ref_rad_s2[c]});
-      const double hi =
-          std::max({a.ref.eps_ref_rad_s2[c], mid.ref.eps_ref_rad_s2[c], b.ref.eps_ref_rad_s2[c]});
-      outside[c] = std::max({0.0, lo - e_fd[c], e_fd[c] - hi});
+    // The mean of ε^p over the step lies in the hull of its values on the step's pieces. ε^p at a, mid and b
+    // covers a step with at most one switch per half; a step can hold more (a ramp shorter than kDt / 2
+    // between a hold and its segment, a short slew), so ε^p just before and just after every switch inside
+    // the step joins the hull. Nothing is excluded: the tolerance below holds on every step.
+    Vec3 lo = a.ref.eps_ref_rad_s2.cwiseMin(mid.ref.eps_ref_rad_s2).cwiseMin(b.ref.eps_ref_rad_s2);
+    Vec3 hi = a.ref.eps_ref_rad_s2.cwiseMax(mid.ref.eps_ref_rad_s2).cwiseMax(b.ref.eps_ref_rad_s2);
+    bool switch_inside = false;
+    for (auto it = std::upper_bound(switches.begin(), switches.end(), a.t_s);
+         it != switches.end() && *it < b.t_s; ++it) {
+      switch_inside = true;
+      for (double t : {*it - 1e-9, *it + 1e-9}) {
+        const Vec3 e = sample(g, s0, t).ref.eps_ref_rad_s2;
+        lo = lo.cwiseMin(e);
+        hi = hi.cwiseMax(e);
+      }
     }
+    m.switch_steps += switch_inside;
+    Vec3 outside = Vec3::Zero();
+    for (int c = 0; c < 3; ++c) outside[c] = std::max({0.0, lo[c] - e_fd[c], e_fd[c] - hi[c]});
     m.eps_fd_error_rad_s2 = std::max(m.eps_fd_error_rad_s2, outside.norm());
   }
   return m;
@@ -237,10 +266,11 @@ void expect_within_limits(const Guidance& g, const StateVector& s0, double t_end
   const double n_orbit = lvlh_angular_velocity_eci(s0.r_m, s0.v_m_s).norm();
   std::printf(
       "[ %s ] step %.4g of bound, |w_rel|/w_max %.12f, rate jump/e_max %.9f, FD accel/e_max %.9f, "
-      "FD w err %.2g rad/s (bound %.2g), FD eps err %.2g rad/s^2, relative_at mismatch %.2g rad\n",
+      "FD w err %.2g rad/s (bound %.2g), FD eps err %.2g rad/s^2 (%d steps with a switch inside), "
+      "relative_at mismatch %.2g rad\n",
       what, m.step_angle_rad / ((w_max + n_orbit) * kDt), m.rel_rate_rad_s / w_max,
       m.rel_rate_jump_rad_s2 / e_max, m.fd_rel_accel_rad_s2 / e_max, m.omega_fd_error_rad_s, e_max * kDt / 4,
-      m.eps_fd_error_rad_s2, m.relative_mismatch_rad);
+      m.eps_fd_error_rad_s2, m.switch_steps, m.relative_mismatch_rad);
   EXPECT_LE(m.step_angle_rad, (w_max + n_orbit) * kDt * (1 + 1e-9)) << what;  // no jump in Λ^p
   EXPECT_LE(m.rel_rate_rad_s, w_max * (1 + 1e-9)) << what;
   EXPECT_LE(m.rel_rate_jump_rad_s2, e_max * (1 + 1e-9)) << what;  // no step in the rate
@@ -297,6 +327,108 @@ bool has_warning(const Guidance& g, const std::string& part) {
   return false;
 }
 
+std::vector<std::string> phase_names(const Guidance& g) {
+  std::vector<std::string> names;
+  for (const GuidancePhase& p : g.plan()) names.push_back(p.name);
+  return names;
+}
+
+Quat segment_at(const ScanSegment& sg, double sigma_s) {
+  return quat_from_euler_321(sg.euler_lvlh_rad + sg.rate_rad_s * sigma_s);
+}
+
+// T_r = W / (ε^m − E) of guidance.h, from the segment's Euler rates.
+double expected_ramp_time(const ScanSegment& sg, double e_max) {
+  const Vec3 ra = sg.rate_rad_s.cwiseAbs();
+  return ra.sum() / (e_max - (ra.y() * ra.x() + ra.z() * (ra.x() + ra.y())));
+}
+
+// Duration of a rest-to-rest slew of angle Φ: trapezoidal Φ / ω^m + ω^m / ε^m, triangular 2 √(Φ / ε^m).
+double expected_slew_duration(double angle_rad, double w_max, double e_max) {
+  return angle_rad >= w_max * w_max / e_max ? angle_rad / w_max + w_max / e_max
+                                            : 2.0 * std::sqrt(angle_rad / e_max);
+}
+
+// Between segment k and k + 1 (1-based) the plan is "ramp-out k", one "slew", a "hold" (at least min_hold_s
+// long; when min_hold_s = 0 it may be missing or last no time, as after a late join), "ramp-in k+1": the slew
+// starts when the ramp-out ends, at rest at segment k's E(e + r (d + T_r/2)), turns about one fixed axis by
+// the angle to segment k+1's E(e + r (σ_j − T_r/2)) (σ_j = 0, or the late join) within the trapezoidal /
+// triangular time, and the reference holds that attitude at rest until the ramp-in. Every sample in between
+// is in the slew and then in the hold, none at nadir. The slew is returned in *slew_out.
+void expect_direct_transition(const Guidance& g, const std::vector<Sample>& samples, int k, double min_hold_s,
+                              GuidancePhase* slew_out = nullptr) {
+  const std::string what = "segment " + std::to_string(k) + " to " + std::to_string(k + 1);
+  const auto& plan = g.plan();
+  const double w_max = g.spec().max_rate_rad_s;
+  const double e_max = g.spec().max_accel_rad_s2;
+  const ScanSegment& sa = g.spec().segments.at(static_cast<std::size_t>(k - 1));
+  const ScanSegment& sb = g.spec().segments.at(static_cast<std::size_t>(k));
+  std::size_t i = 0;
+  while (i < plan.size() && plan[i].name != "ramp-out " + std::to_string(k)) ++i;
+  ASSERT_LT(i + 2, plan.size()) << what;
+  const GuidancePhase& ramp_out = plan[i];
+  const GuidancePhase& slew = plan[i + 1];
+  ASSERT_EQ(slew.name, "slew") << what;
+  ASSERT_EQ(slew.kind, GuidancePhase::Kind::kSlew) << what;
+  std::size_t j = i + 2;
+  const GuidancePhase* hold = nullptr;
+  if (plan[j].name == "hold") hold = &plan[j++];
+  if (min_hold_s > 0) {
+    ASSERT_NE(hold, nullptr) << what;
+    EXPECT_GE(hold->end_s - hold->start_s, min_hold_s) << what;
+  }
+  ASSERT_LT(j, plan.size()) << what;
+  const GuidancePhase& ramp_in = plan[j];
+  ASSERT_EQ(ramp_in.name, "ramp-in " + std::to_string(k + 1)) << what;
+  if (slew_out) *slew_out = slew;
+
+  const double tra = expected_ramp_time(sa, e_max), trb = expected_ramp_time(sb, e_max);
+  EXPECT_NEAR(ramp_out.ramp_time_s, tra, 1e-12 * tra) << what;
+  EXPECT_NEAR(ramp_in.ramp_time_s, trb, 1e-12 * trb) << what;
+  EXPECT_EQ(ramp_out.end_s, sa.start_s + sa.duration_s + ramp_out.ramp_time_s) << what;
+  EXPECT_EQ(slew.start_s, ramp_out.end_s) << what;  // leaves as soon as the ramp-out ends
+  const double sigma_join = ramp_in.end_s - sb.start_s;
+  EXPECT_NEAR(ramp_in.join_sigma_s, sigma_join, 1e-9) << what;
+  const Quat from = segment_at(sa, sa.duration_s + 0.5 * tra);
+  const Quat target = segment_at(sb, sigma_join - 0.5 * trb);
+  const double angle = angle_between(from, target);
+  EXPECT_LT(angle_between(slew.from_to_lvlh, from), 1e-13) << what;
+  EXPECT_NEAR(slew.slew_angle_rad, angle, 1e-12) << what;
+  EXPECT_NEAR(slew.end_s - slew.start_s, expected_slew_duration(angle, w_max, e_max), 1e-9) << what;
+  EXPECT_LT(angle_between(g.relative_at(slew.end_s).reference_to_lvlh, target), 1e-12) << what;
+  if (hold) {
+    EXPECT_EQ(hold->start_s, slew.end_s) << what;
+    EXPECT_LT(angle_between(hold->from_to_lvlh, target), 1e-12) << what;
+  }
+
+  int in_slew = 0, in_hold = 0, slew_runs = 0;
+  std::string prev;
+  for (const Sample& s : samples) {
+    if (s.t_s < slew.start_s || s.t_s >= ramp_in.start_s) continue;
+    EXPECT_TRUE(s.ref.phase == "slew" || s.ref.phase == "hold")
+        << what << " at t = " << s.t_s << ": " << s.ref.phase;
+    if (s.ref.phase == "slew") {
+      ++in_slew;
+      slew_runs += prev != "slew";
+      // About the slew's fixed axis from its start attitude, rate along that axis.
+      const Vec3 turned = rotation_vector(from.conjugate() * s.q_rel);
+      EXPECT_LT(turned.cross(slew.slew_axis).norm(), 1e-12) << what << " at t = " << s.t_s;
+      EXPECT_LT(s.w_rel.cross(slew.slew_axis).norm(), 1e-15) << what << " at t = " << s.t_s;
+    } else if (s.ref.phase == "hold") {
+      ++in_hold;
+      EXPECT_TRUE(prev == "slew" || prev == "hold") << what << " at t = " << s.t_s;
+      EXPECT_LT(angle_between(s.q_rel, target), 1e-14) << what << " at t = " << s.t_s;
+      EXPECT_LT(s.w_rel.norm(), 1e-15) << what << " at t = " << s.t_s;
+    }
+    prev = s.ref.phase;
+  }
+  EXPECT_GT(in_slew, 0) << what;
+  EXPECT_EQ(slew_runs, 1) << what;
+  if (min_hold_s > 0) {
+    EXPECT_GT(in_hold, 0) << what;
+  }
+}
+
 TEST(Guidance, SurveyScenarioPlanKeepsTheLimitsAndTheWindows) {
   const Scenario sc = load_scenario(std::string(CS_SOURCE_DIR) + "/scenarios/wheels-survey-600km.yaml");
   const SatelliteSpec& sat = sc.satellites.at(0);
@@ -310,20 +442,45 @@ TEST(Guidance, SurveyScenarioPlanKeepsTheLimitsAndTheWindows) {
   EXPECT_TRUE(g.plan_warnings().empty());
   expect_contiguous_plan(g);
 
+  // Out of nadir into route 1, one direct slew to route 2 and a hold there, back to nadir after route 2.
+  EXPECT_EQ(phase_names(g),
+            (std::vector<std::string>{"nadir", "slew", "ramp-in 1", "segment 1", "ramp-out 1", "slew", "hold",
+                                      "ramp-in 2", "segment 2", "ramp-out 2", "slew", "nadir"}));
+
   std::vector<Sample> samples;
   expect_within_limits(g, s0, sc.duration_s, samples, "survey");
   for (int i = 0; i < 2; ++i)
     expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s);
-  // Nadir (the satellite's `attitude`) at the start, between the routes and after the second.
+  GuidancePhase slew;
+  expect_direct_transition(g, samples, 1, 100.0, &slew);
+  // The roll slew between the routes, from −10 + 0.002 · 600 = −8.8 deg to +10 deg (≈ 20 deg): about +x only,
+  // trapezoidal (Φ > ω^m² / ε^m = 14.4 deg), so it accelerates, coasts at ω^m and brakes.
+  const double w_max = spec.max_rate_rad_s, e_max = spec.max_accel_rad_s2;
+  EXPECT_NEAR(slew.slew_angle_rad / kDeg, 18.8, 1e-3);
+  EXPECT_GT(slew.slew_axis.x(), 1 - 1e-12);
+  EXPECT_NEAR(slew.slew_accel_time_s, w_max / e_max, 1e-12);
+  EXPECT_EQ(slew.slew_peak_rate_rad_s, w_max);
+  EXPECT_GT(slew.end_s - slew.start_s, 2 * slew.slew_accel_time_s);
+  double coast_rate = 0;
+  for (const Sample& s : samples)
+    if (s.t_s > slew.start_s + slew.slew_accel_time_s && s.t_s < slew.end_s - slew.slew_accel_time_s)
+      coast_rate = std::max(coast_rate, std::abs(s.w_rel.norm() - w_max));
+  EXPECT_LT(coast_rate, 1e-15 + 1e-12 * w_max);
+  // Nadir (the satellite's `attitude`) before route 1 and after route 2, never in between.
   EXPECT_EQ(samples.front().ref.phase, "nadir");
-  int nadir_between = 0, nadir_after = 0;
+  EXPECT_EQ(samples.back().ref.phase, "nadir");
+  int nadir_before = 0, nadir_between = 0, nadir_after = 0;
+  const double end_1 = spec.segments[0].start_s + spec.segments[0].duration_s;
+  const double end_2 = spec.segments[1].start_s + spec.segments[1].duration_s;
   for (const Sample& s : samples) {
     if (s.ref.phase != "nadir") continue;
     EXPECT_LT(angle_between(s.q_rel, sat.q_body_to_lvlh), 1e-15) << s.t_s;
-    nadir_between += s.t_s > spec.segments[0].start_s && s.t_s < spec.segments[1].start_s;
-    nadir_after += s.t_s > spec.segments[1].start_s;
+    nadir_before += s.t_s < spec.segments[0].start_s;
+    nadir_between += s.t_s >= end_1 && s.t_s < spec.segments[1].start_s;
+    nadir_after += s.t_s >= end_2;
   }
-  EXPECT_GT(nadir_between, 0);
+  EXPECT_GT(nadir_before, 0);
+  EXPECT_EQ(nadir_between, 0);
   EXPECT_GT(nadir_after, 0);
 }
 
@@ -343,19 +500,42 @@ GuidanceSpec two_segments(double second_start_s, const Vec3& second_euler_deg) {
 }
 
 TEST(Guidance, ShortGapSlewsDirectlyBetweenSegments) {
-  // Back to nadir and out again needs ≈ 41 s; the direct 20 deg slew ≈ 29 s; the gap leaves 33 s.
+  // Back to nadir and out again would need ≈ 41 s; the gap between the ramps leaves 33 s, the direct 20.6 deg
+  // slew takes ≈ 29 s: slew, hold ≈ 4 s, ramp-in, exactly as for any gap and without a warning.
   const GuidanceSpec spec = two_segments(185, Vec3(10, -5, 0));
   const StateVector s0 = orbit0(600e3);
   const Guidance g(spec, Quat::Identity(), s0);
   print_plan(g);
-  EXPECT_TRUE(has_warning(g, "no time to return to nadir"));
+  EXPECT_TRUE(g.plan_warnings().empty());
+  EXPECT_FALSE(has_warning(g, "nadir"));
   EXPECT_FALSE(has_warning(g, "late"));
   expect_contiguous_plan(g);
+  EXPECT_EQ(phase_names(g),
+            (std::vector<std::string>{"nadir", "slew", "ramp-in 1", "segment 1", "ramp-out 1", "slew", "hold",
+                                      "ramp-in 2", "segment 2", "ramp-out 2", "slew", "nadir"}));
   std::vector<Sample> samples;
   expect_within_limits(g, s0, 400, samples, "short gap");
   for (int i = 0; i < 2; ++i)
     expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s);
-  for (const Sample& s : samples) EXPECT_FALSE(s.t_s > 152 && s.t_s < 183 && s.ref.phase == "nadir") << s.t_s;
+  expect_direct_transition(g, samples, 1, 3.0);
+}
+
+TEST(Guidance, LongGapStillSlewsDirectlyAndHolds) {
+  // Room to return to nadir and come out again many times over: still one direct slew and a long hold.
+  const GuidanceSpec spec = two_segments(600, Vec3(10, -5, 0));
+  const StateVector s0 = orbit0(600e3);
+  const Guidance g(spec, Quat::Identity(), s0);
+  print_plan(g);
+  EXPECT_TRUE(g.plan_warnings().empty());
+  expect_contiguous_plan(g);
+  EXPECT_EQ(phase_names(g),
+            (std::vector<std::string>{"nadir", "slew", "ramp-in 1", "segment 1", "ramp-out 1", "slew", "hold",
+                                      "ramp-in 2", "segment 2", "ramp-out 2", "slew", "nadir"}));
+  std::vector<Sample> samples;
+  expect_within_limits(g, s0, 800, samples, "long gap");
+  for (int i = 0; i < 2; ++i)
+    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s);
+  expect_direct_transition(g, samples, 1, 400.0);
 }
 
 TEST(Guidance, TooShortGapJoinsTheSegmentLateOnItsTimeLaw) {
@@ -374,6 +554,8 @@ TEST(Guidance, TooShortGapJoinsTheSegmentLateOnItsTimeLaw) {
   expect_within_limits(g, s0, 400, samples, "late join");
   expect_segment_followed(samples, spec.segments[0], 1, spec.segments[0].start_s);
   expect_segment_followed(samples, spec.segments[1], 2, std::ceil(join / kDt) * kDt);
+  // Still the direct slew from the ramp-out, now to the late join's attitude, with no time to hold.
+  expect_direct_transition(g, samples, 1, 0.0);
 }
 
 TEST(Guidance, SegmentAtTimeZeroIsJoinedLate) {
@@ -404,6 +586,9 @@ TEST(Guidance, UnreachableSegmentIsSkipped) {
   EXPECT_TRUE(has_warning(g, "segment 2 (151 s to 153 s) cannot be reached"));
   for (const GuidancePhase& p : g.plan()) EXPECT_NE(p.name, "segment 2");
   expect_contiguous_plan(g);
+  // Segment 1 is then the last one: back to nadir after it, no hold.
+  EXPECT_EQ(phase_names(g), (std::vector<std::string>{"nadir", "slew", "ramp-in 1", "segment 1", "ramp-out 1",
+                                                      "slew", "nadir"}));
   std::vector<Sample> samples;
   expect_within_limits(g, s0, 300, samples, "skipped");
 }
@@ -432,6 +617,7 @@ TEST(Guidance, ThreeAxisRatesKeepTheLimits) {
   expect_within_limits(g, s0, 800, samples, "three-axis");
   for (int i = 0; i < 2; ++i)
     expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s);
+  expect_direct_transition(g, samples, 1, 50.0);
 }
 
 TEST(Guidance, WarnsWhenASegmentItselfExceedsTheRateLimit) {

@@ -76,7 +76,8 @@ TEST(TorqueAllocation, TwoWheelsPlusMagnetorquersGiveAllButTheFieldDirection) {
       ASSERT_EQ(out.mode, AllocationMode::kTwoWheelMagnetic);
       const Vec3 aa = g.axes_body.col(p).cross(g.axes_body.col(q)).normalized();
       const Vec3 b = in.b_body_T.normalized();
-      // In-plane part exact; along a^a the magnetorquers give (1 − ⟨b, a^a⟩²) of it (they cannot act along b).
+      // In-plane part exact; along a^a the magnetorquers give (1 − ⟨b, a^a⟩²) of it (they cannot act along
+      // b).
       const Vec3 got = body_torque(g, in, out);
       const Vec3 want = m - m.dot(aa) * aa + (1 - std::pow(b.dot(aa), 2)) * m.dot(aa) * aa;
       EXPECT_LT((got - want).norm(), 1e-12) << p + 1 << "," << q + 1;

@@ -1,7 +1,7 @@
-// adcs_bench: CPU cost of one satellite with full ADCS (attitude dynamics, wheels, sensors, guidance, control)
-// per simulated second, against the same satellite without attitude dynamics in the same run (a measurement,
-// not a ctest test; docs/benchmark.md "ADCS cost"). Target: ≤ 100 µs per simulated second. Also prints the
-// pointing errors of the run (mean and σ of δφ and δω per axis inside the scan segments).
+// adcs_bench: CPU cost of one satellite with full ADCS (attitude dynamics, wheels, sensors, guidance,
+// control) per simulated second, against the same satellite without attitude dynamics in the same run (a
+// measurement, not a ctest test; docs/benchmark.md "ADCS cost"). Target: ≤ 100 µs per simulated second. Also
+// prints the pointing errors of the run (mean and σ of δφ and δω per axis inside the scan segments).
 //
 //   adcs_bench [SCENARIO] [--duration S] [--csv FILE]   (FILE: t, phase, mode, δφ°, δω°/s, h, m per step)
 #include <chrono>
@@ -38,14 +38,15 @@ struct Stats {
 // Runs the scenario's first satellite for `steps`; returns wall seconds.
 FILE* g_csv = nullptr;
 
-double run(const cs::Scenario& sc, const cs::SatelliteSpec& spec, std::uint64_t steps, Stats* att, Stats* rate,
-           double* peak_deg) {
+double run(const cs::Scenario& sc, const cs::SatelliteSpec& spec, std::uint64_t steps, Stats* att,
+           Stats* rate, double* peak_deg) {
   cs::EnvironmentModels env(sc.environment);
   cs::SatelliteModel m(sc, spec, sc.environment);
   const auto t0 = Clock::now();
   for (std::uint64_t k = 0; k < steps; ++k) {
     for (const cs::FailureSpec& f : sc.failures)
-      if (f.satellite == spec.id && cs::failure_step(sc, f) == k) m.apply_failure(f.wheel, f.mode, f.magnitude_Nm);
+      if (f.satellite == spec.id && cs::failure_step(sc, f) == k)
+        m.apply_failure(f.wheel, f.mode, f.magnitude_Nm);
     m.advance(env.sample(m.state(), m.t_s()), static_cast<double>(k + 1) * sc.step_s);
     if (att && m.attitude()) {
       const cs::AttitudeTelemetry tm = *m.telemetry();
@@ -58,8 +59,10 @@ double run(const cs::Scenario& sc, const cs::SatelliteSpec& spec, std::uint64_t 
         std::fprintf(g_csv, "%.1f,%s,%s", tm.t_s, tm.guidance_phase.c_str(), tm.mode.c_str());
         for (int i = 0; i < 3; ++i) std::fprintf(g_csv, ",%.6e", tm.attitude_error_rad[i] * 180 / M_PI);
         for (int i = 0; i < 3; ++i) std::fprintf(g_csv, ",%.6e", tm.rate_error_rad_s[i] * 180 / M_PI);
-        for (int i = 0; i < tm.wheel_momentum_Nms.size(); ++i) std::fprintf(g_csv, ",%.5e", tm.wheel_momentum_Nms[i]);
-        for (int i = 0; i < tm.wheel_command_Nm.size(); ++i) std::fprintf(g_csv, ",%.5e", tm.wheel_command_Nm[i]);
+        for (int i = 0; i < tm.wheel_momentum_Nms.size(); ++i)
+          std::fprintf(g_csv, ",%.5e", tm.wheel_momentum_Nms[i]);
+        for (int i = 0; i < tm.wheel_command_Nm.size(); ++i)
+          std::fprintf(g_csv, ",%.5e", tm.wheel_command_Nm[i]);
         std::fprintf(g_csv, "\n");
       }
     }
@@ -99,14 +102,18 @@ int main(int argc, char** argv) {
   const double wall_full = run(sc, spec, steps, &att, &rate, &peak);
   const double us_per_s = (wall_full - wall_orbit) / sim_s * 1e6;
   std::printf("scenario %s, satellite %s, %.0f simulated s\n", sc.name.c_str(), spec.id.c_str(), sim_s);
-  std::printf("orbit only      : %8.3f s wall  (%.0f us per simulated s)\n", wall_orbit, wall_orbit / sim_s * 1e6);
-  std::printf("orbit + ADCS    : %8.3f s wall  (%.0f us per simulated s)\n", wall_full, wall_full / sim_s * 1e6);
+  std::printf("orbit only      : %8.3f s wall  (%.0f us per simulated s)\n", wall_orbit,
+              wall_orbit / sim_s * 1e6);
+  std::printf("orbit + ADCS    : %8.3f s wall  (%.0f us per simulated s)\n", wall_full,
+              wall_full / sim_s * 1e6);
   std::printf("ADCS cost       : %8.1f us per simulated s  (target <= 100: %s)\n", us_per_s,
               us_per_s <= 100 ? "met" : "MISSED");
   std::printf("pointing in scan segments (%ld samples):\n", att.n);
   const cs::Vec3 am = att.mean(), as = att.sigma(), rm = rate.mean(), rs = rate.sigma();
-  std::printf("  |dphi| deg   mean %.2e %.2e %.2e  sigma %.2e %.2e %.2e\n", am.x(), am.y(), am.z(), as.x(), as.y(), as.z());
-  std::printf("  |domega| deg/s mean %.2e %.2e %.2e  sigma %.2e %.2e %.2e\n", rm.x(), rm.y(), rm.z(), rs.x(), rs.y(), rs.z());
+  std::printf("  |dphi| deg   mean %.2e %.2e %.2e  sigma %.2e %.2e %.2e\n", am.x(), am.y(), am.z(), as.x(),
+              as.y(), as.z());
+  std::printf("  |domega| deg/s mean %.2e %.2e %.2e  sigma %.2e %.2e %.2e\n", rm.x(), rm.y(), rm.z(), rs.x(),
+              rs.y(), rs.z());
   std::printf("  peak |dphi| over the run %.3e deg\n", peak);
   return 0;
 }
