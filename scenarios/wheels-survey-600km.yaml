@@ -36,7 +36,11 @@ satellites:
   - id: survey
     mass_kg: 250
     attitude:
-      euler_lvlh_deg: [0, 0, 0]      # nadir: body axes = LVLH axes
+      # [WHEELS]' body axes at nadir: x along the local vertical (yaw), y along track (roll), z along the
+      # orbit normal (pitch), i.e. body x -> LVLH z, y -> LVLH x, z -> LVLH y. The GE cluster's cone axis
+      # (body z) is then the pitch axis, and the routes' roll turns about body y, as in the paper: this is
+      # what makes the surviving pairs (1,2) and (3,4) the ones that need the magnetorquers for a roll slew.
+      q_body_to_lvlh: [0.5, -0.5, -0.5, -0.5]
     orbit:
       elements:
         # Sun-synchronous at 600 km: the J2 node drift -1.5 n J2 (R_e/a)^2 cos i equals the Sun's 1.991e-7 rad/s
@@ -88,6 +92,10 @@ satellites:
         p: [1, 1, 1]
         filter_time_constant_s: 0
         rate_damping_1_s: [0.32, 0.32, 0.32]
+        # Anti-windup (not in eq. 12): |g| <= 2e-4 rad caps the integral's acceleration at K g = 8e-6 rad/s^2,
+        # a hundred times the gravity-gradient torque it is there for. Without it a slew the actuators cannot
+        # follow (two wheels + magnetorquers) winds the integral up and the satellite tumbles.
+        integral_limit: [2e-4, 2e-4, 2e-4]
       friction_observer: {time_constant_s: 2}   # critically damped eq. 9 at T_q = 0.1 s
       unloading: {dump_impulse_Nms: 0.005}      # ΔI^m per T_u^m
       guidance:

@@ -18,6 +18,7 @@ AttitudeLawGains gains_of(const AttitudeLawSpec& s) {
   g.p = s.p;
   g.filter_time_constant_s = s.filter_time_constant_s;
   g.rate_damping_1_s = s.rate_damping_1_s;
+  g.integral_limit = s.integral_limit;
   return g;
 }
 

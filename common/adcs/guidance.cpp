@@ -132,7 +132,7 @@ Guidance::Guidance(const GuidanceSpec& spec, const Quat& q_body_to_lvlh_nadir, c
       p.name = "nadir";
       p.start_s = 0;
       p.end_s = kInf;
-      p.from_to_lvlh = q_nadir_to_lvlh_;
+      p.from_to_lvlh = Quat::Identity();  // the plan is of the pointing frame (see relative_at)
       plan_.push_back(p);
       break;
     }
@@ -145,7 +145,7 @@ Guidance::Guidance(const GuidanceSpec& spec, const Quat& q_body_to_lvlh_nadir, c
 void Guidance::plan_scan() {
   const double w_max = spec_.max_rate_rad_s;
   const double e_max = spec_.max_accel_rad_s2;
-  const Quat qn = q_nadir_to_lvlh_;
+  const Quat qn = Quat::Identity();  // nadir, in the pointing frame (see relative_at)
 
   auto add_hold = [&](const Quat& q, double t0, double t1, bool nadir) {
     if (!(t1 > t0)) return;
@@ -347,6 +347,13 @@ RelativeReference Guidance::relative_at(double t_s) const {
       break;
     }
   }
+  // The plan moves the pointing frame P relative to LVLH (P = LVLH at nadir, segments are E(·) of P); the
+  // body's reference is P ∘ q_n, so a segment's roll turns the nadir attitude about LVLH x whatever the
+  // body axes are (e.g. [WHEELS]' body y along track).
+  const Quat qn_inv = q_nadir_to_lvlh_.conjugate();
+  r.reference_to_lvlh = (r.reference_to_lvlh * q_nadir_to_lvlh_).normalized();
+  r.omega_rel_rad_s = qn_inv * r.omega_rel_rad_s;
+  r.eps_rel_rad_s2 = qn_inv * r.eps_rel_rad_s2;
   r.phase = p.name;
   return r;
 }

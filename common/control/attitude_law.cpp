@@ -1,6 +1,7 @@
 // Digital attitude law — [WHEELS] eq. 12 (MODELS.md §9).
 #include "control/attitude_law.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cs {
@@ -32,6 +33,10 @@ AttitudeLawOutput AttitudeLaw::step(const AttitudeLawInput& in, double period_s)
   out.m_tilde_rad_s2 = gains_.k_1_s2.cwiseProduct(state_.g + gains_.p.cwiseProduct(epsf)) -
                        gains_.rate_damping_1_s.cwiseProduct(wf - wp_body);
   state_.g = gains_.b.cwiseProduct(state_.g) + gains_.c.cwiseProduct(epsf);
+  for (int i = 0; i < 3; ++i) {
+    const double lim = gains_.integral_limit[i];
+    if (lim > 0) state_.g[i] = std::clamp(state_.g[i], -lim, lim);  // anti-windup (not in eq. 12)
+  }
 
   const Vec3 big_g = inertia_ * wf + in.cluster_momentum_body_N_m_s;
   out.required_torque_body_N_m =

@@ -23,6 +23,7 @@ struct AttitudeLawGains {
   Vec3 p = Vec3::Zero();                 // P (diagonal)
   double filter_time_constant_s = 0.0;   // first-order filter of ε and ω; 0 = no filtering
   Vec3 rate_damping_1_s = Vec3::Zero();  // K_ω, not in eq. 12 (see above)
+  Vec3 integral_limit = Vec3::Zero();  // |g_i| ≤ limit after each step (anti-windup, not in eq. 12); 0 = none
 };
 
 struct AttitudeLawState {

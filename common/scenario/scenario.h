@@ -91,6 +91,7 @@ struct AttitudeLawSpec {
   Vec3 p = Vec3::Constant(8.0);
   double filter_time_constant_s = 0;     // 0 = no filtering
   Vec3 rate_damping_1_s = Vec3::Zero();  // K_ω, not in eq. 12 (0 = eq. 12 exactly)
+  Vec3 integral_limit = Vec3::Zero();    // |g_i| clamp (anti-windup, not in eq. 12; 0 = none)
 };
 
 // Tuning law of the four-wheel distribution, eq. 5–6 (control/distribution_law.h TuningLaw).

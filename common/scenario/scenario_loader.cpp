@@ -371,7 +371,8 @@ class Loader {
     if (const auto x = m.get("eta")) aero.eta = x->number(Range::at_least(0));
     if (const auto x = m.get("body_cd")) aero.body_cd = x->number(Range::at_least(0));
     if (const auto x = m.get("body_area_m2")) aero.body_area_m2 = x->number(Range::at_least(0));
-    if (const auto x = m.get("body_center_of_pressure_m")) aero.body_center_of_pressure_m = vec3(x->numbers(3));
+    if (const auto x = m.get("body_center_of_pressure_m"))
+      aero.body_center_of_pressure_m = vec3(x->numbers(3));
     if (const auto x = m.get("plates")) {
       for (const Value& item : x->list()) {
         const Map pm = item.map({"normal_body", "area_m2", "center_of_pressure_m"});
@@ -381,7 +382,8 @@ class Loader {
         AeroPlate plate;
         plate.normal_body = n.normalized();
         plate.area_m2 = pm.require("area_m2").number(Range::positive());
-        if (const auto c = pm.get("center_of_pressure_m")) plate.center_of_pressure_body_m = vec3(c->numbers(3));
+        if (const auto c = pm.get("center_of_pressure_m"))
+          plate.center_of_pressure_body_m = vec3(c->numbers(3));
         aero.plates.push_back(plate);
       }
     }
@@ -597,8 +599,8 @@ class Loader {
         list.fail("expected at least 3 wheel axes (3 numbers each), got " + list.found());
       }
       if (items.size() > static_cast<std::size_t>(kMaxWheels)) {
-        list.fail("at most " + std::to_string(kMaxWheels) + " wheels are supported (the telemetry carries 8), got " +
-                  std::to_string(items.size()));
+        list.fail("at most " + std::to_string(kMaxWheels) +
+                  " wheels are supported (the telemetry carries 8), got " + std::to_string(items.size()));
       }
       axes.resize(3, static_cast<Eigen::Index>(items.size()));
       for (std::size_t i = 0; i < items.size(); ++i) {
@@ -704,7 +706,8 @@ class Loader {
       if (const auto y = dm.get("mu_rho_1_s")) a.distribution.mu_rho_1_s = y->number(Range::positive());
     }
     if (const auto x = m.get("attitude_law")) {
-      const Map lm = x->map({"b", "c", "k_1_s2", "p", "filter_time_constant_s", "rate_damping_1_s"});
+      const Map lm =
+          x->map({"b", "c", "k_1_s2", "p", "filter_time_constant_s", "rate_damping_1_s", "integral_limit"});
       AttitudeLawSpec& g = a.attitude_law;
       if (const auto y = lm.get("b")) g.b = vec3_or_number(*y, Range::closed(0, 1));
       if (const auto y = lm.get("c")) g.c = vec3_or_number(*y);
@@ -714,6 +717,7 @@ class Loader {
         g.filter_time_constant_s = y->number(Range::at_least(0));
       if (const auto y = lm.get("rate_damping_1_s"))
         g.rate_damping_1_s = vec3_or_number(*y, Range::at_least(0));
+      if (const auto y = lm.get("integral_limit")) g.integral_limit = vec3_or_number(*y, Range::at_least(0));
     }
     read_friction_observer(m.get("friction_observer"), sat.sensors.wheel_speed_period_s, a.friction_observer);
     if (!sat.magnetorquers) a.dump_impulse_Nms = 0;

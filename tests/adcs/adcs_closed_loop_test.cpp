@@ -115,28 +115,41 @@ TEST(AdcsClosedLoop, FourWheelsFollowTheRoutesWithThePapersAccuracy) {
   EXPECT_EQ(e.last_mode, "4-wheel");
 }
 
-TEST(AdcsClosedLoop, ASurvivingPairSpanningTheRollAxisFollowsTheRoutes) {
-  // Wheels 2, 4 lost: the plane of the surviving pair (1, 3) contains the roll axis, so the roll slews need
-  // no magnetorquer torque (MODELS.md §10; docs/adcs-results.md). The symmetric loss of 1, 3 leaves the same
-  // geometry, but the gyroscopic torque of the momentum held by the survivors then lies where B gives the
-  // magnetorquers less authority, and the 1.2 deg/s slew is lost: reported by the sweep, not asserted here.
-  const RouteErrors e = fly(kFast, {2, 4});
-  std::printf("lost 2,4: mean |dphi| %.2e deg, peak %.2e deg\n", e.mean_abs_deg, e.peak_deg);
-  EXPECT_EQ(e.last_mode, "2-wheel+mtq");
-  EXPECT_LT(e.mean_abs_deg, 1e-3);
-  EXPECT_LT(e.peak_deg, 0.02);
+TEST(AdcsClosedLoop, SurvivingPairsOfDifferentOriginalPairsFollowTheRoutes) {
+  // The routes roll about body y (along track). Surviving (2, 3) or (1, 4): their plane contains body y, no
+  // magnetorquer torque is needed and the accuracy is that of four wheels. Surviving (1, 3) or (2, 4): the
+  // magnetorquers must give 0.42 of a roll torque; the 0.1 deg/s² slews are not met exactly but the routes
+  // are still followed, ~1e-2 deg as in [WHEELS] Table 1 (route 2, pair 1,3: 1.3e-2 deg).
+  for (const auto& lost : {std::vector<int>{1, 4}, std::vector<int>{2, 3}}) {
+    const RouteErrors e = fly(kFast, lost);
+    std::printf("lost %d,%d: mean |dphi| %.2e deg, peak %.2e deg\n", lost[0], lost[1], e.mean_abs_deg,
+                e.peak_deg);
+    EXPECT_EQ(e.last_mode, "2-wheel+mtq");
+    EXPECT_LT(e.mean_abs_deg, 1e-3);
+    EXPECT_LT(e.peak_deg, 0.02);
+  }
+  for (const auto& lost : {std::vector<int>{1, 3}, std::vector<int>{2, 4}}) {
+    const RouteErrors e = fly(kFast, lost);
+    std::printf("lost %d,%d: mean |dphi| %.2e deg, peak %.2e deg\n", lost[0], lost[1], e.mean_abs_deg,
+                e.peak_deg);
+    EXPECT_LT(e.mean_abs_deg, 0.05);
+  }
 }
 
 TEST(AdcsClosedLoop, PairsOfOneOriginalPairCannotFollowTheFastRouteButTheSlowOne) {
+  // Surviving (3, 4) or (1, 2) (lost 1, 2 or 3, 4): 0.71 of a roll torque must come from the magnetorquers.
   for (const auto& lost : {std::vector<int>{1, 2}, std::vector<int>{3, 4}}) {
     const RouteErrors fast = fly(kFast, lost);
     const RouteErrors slow = fly(kSlow, lost);
-    std::printf("lost %d,%d: fast route peak |dphi| %.2e deg, slow route peak %.2e deg\n", lost[0], lost[1],
-                fast.peak_deg, slow.peak_deg);
-    EXPECT_GT(fast.peak_deg, 1.0);   // the 0.1 deg/s² slews are far beyond two wheels + magnetorquers
-    EXPECT_LT(slow.peak_deg, 0.02);  // 0.00012 deg/s² is within reach
-    EXPECT_LT(slow.mean_abs_deg, 1e-3);
+    std::printf(
+        "lost %d,%d: fast route mean |dphi| %.2e deg (peak %.2e), slow route mean %.2e deg (peak %.2e)\n",
+        lost[0], lost[1], fast.mean_abs_deg, fast.peak_deg, slow.mean_abs_deg, slow.peak_deg);
+    EXPECT_GT(fast.peak_deg, 1.0);  // the 0.1 deg/s² slews are far beyond two wheels + magnetorquers
+    EXPECT_GT(fast.mean_abs_deg, 0.1);
+    EXPECT_LT(slow.mean_abs_deg, 0.1);  // 0.00012 deg/s² is within reach ([WHEELS] Table 2: up to 5e-2 deg)
+    EXPECT_LT(slow.mean_abs_deg, 0.5 * fast.mean_abs_deg);
   }
+  EXPECT_LT(fly(kSlow, {1, 2}).mean_abs_deg, 1e-3);
 }
 
 TEST(AdcsClosedLoop, TheObserverFindsAWheelThatStoppedWithoutTellingTheAdcs) {
@@ -183,7 +196,7 @@ TEST(AdcsClosedLoop, FrictionIncreaseIsEstimatedInTheLoop) {
     m.advance(env.sample(m.state(), m.t_s()), static_cast<double>(k + 1));
   }
   const AttitudeTelemetry tm = *m.telemetry();
-  // Wheel 3 spins at about −134 rad/s: friction −(2e-4 + 1e-3) N·m, estimated after 100 s (τ = 2 s).
+  // Wheel 3 spins at about 134 rad/s: friction ±(2e-4 + 1e-3) N·m, estimated after 100 s (τ = 2 s).
   EXPECT_NEAR(std::abs(tm.friction_estimate_Nm[2]), 1.2e-3, 2e-5);
   EXPECT_NEAR(std::abs(tm.friction_estimate_Nm[0]), 2e-4, 2e-5);
   EXPECT_EQ(tm.mode, "4-wheel");
