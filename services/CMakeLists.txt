@@ -1,16 +1,23 @@
 # One folder per executable. Each links the shared service plumbing (cs_dds) and the models it runs.
 add_executable(satellite satellite/main.cpp satellite/satellite_service.cpp)
-target_link_libraries(satellite PRIVATE cs_dds cs_models cs_digest)
+target_link_libraries(satellite PRIVATE cs_dds cs_sim cs_models cs_digest)
 
 add_executable(environment environment/main.cpp environment/environment_service.cpp)
 target_link_libraries(environment PRIVATE cs_dds cs_models)
 
-add_executable(supervisor supervisor/main.cpp supervisor/supervisor_service.cpp supervisor/run_summary.cpp)
-target_link_libraries(supervisor PRIVATE cs_dds cs_digest nlohmann_json::nlohmann_json)
+# The supervisor's failure schedule (validation of requests, failures per grant): plain C++, unit-tested.
+add_library(cs_failure_schedule STATIC supervisor/failure_schedule.cpp)
+target_include_directories(cs_failure_schedule PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cs_failure_schedule PUBLIC cs_scenario)
+
+add_executable(supervisor supervisor/main.cpp supervisor/supervisor_service.cpp supervisor/run_summary.cpp
+                          supervisor/failure_requests.cpp)
+target_link_libraries(supervisor PRIVATE cs_dds cs_digest cs_failure_schedule nlohmann_json::nlohmann_json)
 
 add_executable(constellation constellation/main.cpp constellation/run_command.cpp constellation/validate_command.cpp
                              constellation/recording_commands.cpp constellation/replay_command.cpp
-                             constellation/plot_command.cpp)
+                             constellation/plot_command.cpp constellation/inject_command.cpp constellation/run_finder.cpp
+                             constellation/schedule_command.cpp)
 target_link_libraries(constellation PRIVATE cs_dds cs_recording nlohmann_json::nlohmann_json)
 target_compile_definitions(constellation PRIVATE CS_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/plot_run.py")
 

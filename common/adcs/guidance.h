@@ -11,22 +11,31 @@
 //   nadir         Λ^p = L(t) ∘ q_n, L = LVLH → ECI, q_n = the satellite's fixed `attitude` (body → LVLH).
 //   inertial-hold Λ^p = the attitude at t = 0 (by default L(0) ∘ q_n), ω^p = ε^p = 0. (At t = 0 the reference
 //                 rate steps from the LVLH rate to 0: that is the mode's definition, not a slew.)
-//   scan          Λ^p = L(t) ∘ q_rel(t); q_rel (relative to LVLH) follows a plan made at construction
-//                 (plan()): nadir (q_n) outside the segments, and during segment k (start s, duration d)
-//                 q_rel = E(e + r (t − s)), E = the 3-2-1 Euler rotation of quat_from_euler_321.
+//   scan          Λ^p = L(t) ∘ q_rel(t), q_rel = P(t) ∘ q_n: a plan made at construction (plan()) moves a
+//                 pointing frame P relative to LVLH — P = LVLH (identity) at nadir, outside the segments,
+//                 and during segment k (start s, duration d) P = E(e + r (t − s)), E = the 3-2-1 Euler
+//                 rotation of quat_from_euler_321 — and the body's reference is P carrying the nadir
+//                 attitude. So a segment's roll, pitch, yaw turn the nadir attitude about LVLH x, y, z
+//                 whatever the body axes are (roll about along-track LVLH x is about body y when body y →
+//                 LVLH x, as in [WHEELS]); with q_n = identity, q_rel = P. The rate and acceleration of P
+//                 (P axes) are rotated into reference axes: ω_rel = q̃_n ω_P q_n, ε_rel = q̃_n ε_P q_n.
 // ω^p = q̃_rel ω_L q_rel + ω_rel and ε^p = q̃_rel ε_L q_rel − ω_rel × (q̃_rel ω_L q_rel) + ε_rel, where ω_L, ε_L
 // are the LVLH rate and its derivative in LVLH axes. ε_L is the analytic derivative of r × v / r² under
 // two-body motion (ḣ = 0): −2 (r·v)/r⁴ (r × v); the J2 / drag part of ḣ (≈ 1e-9 rad/s² at 600 km, 1e-6 of the
 // paper's ε^m) is neglected.
 //
-// Scan plan (all relative to LVLH; limits |ω_rel| ≤ ω^m, |dω_rel/dt| ≤ ε^m; attitude and rate continuous):
+// Scan plan (of the pointing frame P relative to LVLH, the same for every q_n; limits |ω_P| ≤ ω^m,
+// |dω_P/dt| ≤ ε^m, which hold for ω_rel, ε_rel too since q_n is a fixed rotation; attitude and rate
+// continuous). Every quaternion and axis of a GuidancePhase (from_to_lvlh: P → LVLH; slew_axis: in P axes)
+// is of P, not of the body reference: the reference is from_to_lvlh ∘ q_n and turns about q̃_n slew_axis q_n
+// in reference axes.
 //   * A segment is entered and left through ramps on its own (extended) trajectory, time-warped:
-//     q_rel = E(e + r σ(t)), with σ̇ rising linearly 0 → 1 over T_r before the join time ("ramp-in k") and
-//     falling 1 → 0 over T_r after the end ("ramp-out k"). So ω_rel = ω_seg(σ) σ̇ and
-//     ε_rel = ε_seg(σ) σ̇² + ω_seg(σ) σ̈: with the bounds |ω_seg| ≤ W = |ṙoll| + |ṗitch| + |ẏaw| and
+//     P = E(e + r σ(t)), with σ̇ rising linearly 0 → 1 over T_r before the join time ("ramp-in k") and
+//     falling 1 → 0 over T_r after the end ("ramp-out k"). So ω_P = ω_seg(σ) σ̇ and
+//     ε_P = ε_seg(σ) σ̇² + ω_seg(σ) σ̈: with the bounds |ω_seg| ≤ W = |ṙoll| + |ṗitch| + |ẏaw| and
 //     |ε_seg| ≤ E = |ṗ||ṙ| + |ẏ|(|ṙ| + |ṗ|) (exact for every attitude), T_r = W / (ε^m − E) keeps ε^m.
 //     At the join the rate equals the segment's own; at the ramp's other end the reference is at rest.
-//   * Between rest attitudes: rest-to-rest eigen-axis slews ("slew") with a trapezoidal rate profile
+//   * Between rest attitudes of P: rest-to-rest eigen-axis slews ("slew") with a trapezoidal rate profile
 //     (triangular when the angle Φ < ω^m²/ε^m): accelerate at ε^m, coast at ω^m, brake at ε^m.
 //   * Timing: a slew towards a segment ends exactly where its ramp-in starts (just in time); a slew away
 //     from a segment starts when its ramp-out ends. Between two segments the reference slews directly from
@@ -82,7 +91,8 @@ struct GuidancePhase {
   double end_s = 0;
   // kHold: the attitude held; kSlew: the attitude at start_s.
   Quat from_to_lvlh = Quat::Identity();
-  // kSlew: eigen axis (reference axes, constant), angle Φ, acceleration time t_a, peak rate (ω^m or less).
+  // kSlew: eigen axis (pointing-frame P axes, constant), angle Φ, acceleration time t_a, peak rate (ω^m or
+  // less).
   Vec3 slew_axis = Vec3::UnitX();
   double slew_angle_rad = 0;
   double slew_accel_time_s = 0;

@@ -26,4 +26,20 @@ int run_command(const RunCommandOptions& o);
 void add_validate_command(CLI::App& app, std::string& scenario);
 int validate_command(const std::string& scenario);
 
+struct InjectCommandOptions {
+  std::string sat_id;
+  int wheel = 0;
+  std::string mode;
+  std::optional<double> at_s;  // absent: --now
+  bool now = false;
+  double magnitude = 0;
+  int domain_id = 0;
+  std::string transport = "shm";
+  std::string run_id;  // empty: the one run found on the domain
+  double timeout_s = 10;
+};
+
+void add_inject_command(CLI::App& app, InjectCommandOptions& o);
+int inject_command(const InjectCommandOptions& o);
+
 }  // namespace cs

@@ -1,5 +1,5 @@
-// constellation: the user's command line — run a scenario as a set of processes, validate a scenario, read
-// recordings (info, export, digest, replay, plot).
+// constellation: the user's command line — run a scenario as a set of processes, validate a scenario, inject
+// a wheel failure into a running run, read recordings (info, export, digest, replay, plot, schedule).
 #include <iostream>
 
 #include "commands.h"
@@ -15,11 +15,14 @@ int main(int argc, char** argv) {
   std::string validate_scenario;
   cs::add_run_command(app, run);
   cs::add_validate_command(app, validate_scenario);
+  cs::InjectCommandOptions inject;
+  cs::add_inject_command(app, inject);
   cs::RecordingCommandOptions rec;
   cs::add_recording_commands(app, rec);
   CLI11_PARSE(app, argc, argv);
   if (int rc = cs::run_recording_command(app, rec); rc >= 0) return rc;
   if (app.got_subcommand("run")) return cs::run_command(run);
   if (app.got_subcommand("validate")) return cs::validate_command(validate_scenario);
+  if (app.got_subcommand("inject")) return cs::inject_command(inject);
   return 2;
 }

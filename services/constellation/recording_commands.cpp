@@ -49,6 +49,14 @@ void add_recording_commands(CLI::App& app, RecordingCommandOptions& o) {
   auto* plot = app.add_subcommand("plot", "PNG figures and an index.html report of a recording");
   plot->add_option("file", o.file, "recording (.mcap)")->required()->check(CLI::ExistingFile);
   plot->add_option("--out", o.out_dir, "output folder")->required();
+
+  auto* sched =
+      app.add_subcommand("schedule", "the failures a recorded run applied, as a scenario 'failures:' block");
+  sched->footer(
+      "Read from the grants (run control) in the recording, scheduled and injected alike. Put the block in "
+      "place of the scenario's 'failures:' to rerun the run with the same schedule (an interactive run in "
+      "batch mode, say): the state digest is the same.");
+  sched->add_option("file", o.file, "recording (.mcap)")->required()->check(CLI::ExistingFile);
 }
 
 int run_recording_command(const CLI::App& app, const RecordingCommandOptions& o) {
@@ -58,6 +66,7 @@ int run_recording_command(const CLI::App& app, const RecordingCommandOptions& o)
     if (app.got_subcommand("digest")) return digest_command(o);
     if (app.got_subcommand("replay")) return replay_command(o);
     if (app.got_subcommand("plot")) return plot_command(o);
+    if (app.got_subcommand("schedule")) return schedule_command(o);
   } catch (const std::exception& e) {
     std::cerr << "constellation: " << o.file << ": " << e.what() << std::endl;
     return 1;

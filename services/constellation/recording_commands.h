@@ -1,4 +1,4 @@
-// Subcommands that read a recording: info, export, digest, replay, plot.
+// Subcommands that read a recording: info, export, digest, replay, plot, schedule.
 #pragma once
 #include <string>
 #include <vector>
@@ -29,5 +29,6 @@ int export_command(const RecordingCommandOptions& o);
 int digest_command(const RecordingCommandOptions& o);
 int replay_command(const RecordingCommandOptions& o);
 int plot_command(const RecordingCommandOptions& o);
+int schedule_command(const RecordingCommandOptions& o);
 
 }  // namespace cs

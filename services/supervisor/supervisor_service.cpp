@@ -1,4 +1,5 @@
-// Supervisor: readiness barrier, grants (batch or paced), liveliness and status watch, end of run, summary.
+// Supervisor: readiness barrier, grants (batch or paced) carrying the failures of their steps, failure
+// requests, liveliness and status watch, end of run, summary.
 #include "supervisor_service.h"
 
 #include <algorithm>
@@ -15,6 +16,8 @@
 #include "dds/qos_profiles.h"
 #include "dds/service_node.h"
 #include "dds/topic_names.h"
+#include "failure_requests.h"
+#include "failure_schedule.h"
 #include "process/shutdown_signal.h"
 #include "run_summary.h"
 
@@ -26,12 +29,41 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+constellation::FailureMode idl_mode(WheelFailureMode m) {
+  switch (m) {
+    case WheelFailureMode::kOff:
+      return constellation::FAILURE_OFF;
+    case WheelFailureMode::kStuck:
+      return constellation::FAILURE_STUCK;
+    case WheelFailureMode::kFrictionIncrease:
+      return constellation::FAILURE_FRICTION;
+    case WheelFailureMode::kTorqueLimitReduction:
+      return constellation::FAILURE_TORQUE_LIMIT;
+    case WheelFailureMode::kRecover:
+      return constellation::FAILURE_RECOVER;
+  }
+  return constellation::FAILURE_OFF;
+}
+
+constellation::FailureCommand failure_command(const ScheduledFailure& f) {
+  constellation::FailureCommand c;
+  c.sat_id(f.satellite.substr(0, 32));
+  c.wheel(static_cast<std::uint16_t>(f.wheel));
+  c.mode(idl_mode(f.mode));
+  c.magnitude(f.magnitude_Nm);
+  c.effective_step(f.step);
+  c.request_id(f.request_id);
+  return c;
+}
+
 class SupervisorService {
  public:
   SupervisorService(const Scenario& sc, const SupervisorServiceOptions& o)
       : sc_(sc),
         opts_(o),
-        node_(sc, "supervisor", constellation::ROLE_SUPERVISOR, o.run_id, o.scenario_digest) {
+        node_(sc, "supervisor", constellation::ROLE_SUPERVISOR, o.run_id, o.scenario_digest),
+        schedule_(sc, !(sc.run.realtime_factor > 0)),
+        requests_(node_, schedule_) {
     auto& d = node_.dds();
     const int n = static_cast<int>(sc.satellites.size()) + 16;
     status_reader_ = d.reader(d.topic<constellation::ProcessStatusPubSubType>(dds::kProcessStatusTopic),
@@ -45,6 +77,7 @@ class SupervisorService {
     auto& c = status_reader_->get_statuscondition();
     c.set_enabled_statuses(fdds::StatusMask::data_available());
     waitset_.attach_condition(c);
+    waitset_.attach_condition(requests_.condition());
   }
 
   void wake() { node_.trigger_wake(); }
@@ -53,6 +86,8 @@ class SupervisorService {
     launched_ = Clock::now();
     // READY at once: this process's writers exist (a recorder waits for that), it has nothing to match.
     node_.publish_status(constellation::PROC_READY, 0, 0, "");
+    if (!schedule_.problem().empty())
+      return abort_run("the failure schedule cannot be granted: " + schedule_.problem());
     if (!wait_ready()) return abort_run(stop_);
     started_ = Clock::now();
     outcome_.startup_wall_s = std::chrono::duration<double>(started_ - launched_).count();
@@ -80,8 +115,11 @@ class SupervisorService {
     for (;;) {
       while (next_first < K && (!paced || Clock::now() >= release_time(next_first)) &&
              recorder_keeps_up(next_first)) {
-        const std::uint64_t last = std::min(K - 1, next_first + window - 1);
-        publish_grant(constellation::PHASE_RUNNING, next_first, last, "");
+        // A grant carries every failure of its steps: shortened when they would not fit in one.
+        const std::uint64_t last = schedule_.grant_end(next_first, std::min(K - 1, next_first + window - 1));
+        publish_grant(constellation::PHASE_RUNNING, next_first, last, "",
+                      schedule_.in_range(next_first, last));
+        schedule_.mark_granted_through(last);
         next_first = last + 1;
       }
       if (all_satellites_finished()) break;
@@ -116,7 +154,7 @@ class SupervisorService {
 
  private:
   void publish_grant(constellation::RunPhase phase, std::uint64_t first, std::uint64_t last,
-                     const std::string& reason) {
+                     const std::string& reason, const std::vector<ScheduledFailure>& failures = {}) {
     constellation::RunControl rc;
     rc.run_id(node_.run_id());
     rc.grant_number(grant_number_++);
@@ -126,6 +164,7 @@ class SupervisorService {
     rc.total_steps(sc_.steps());
     rc.step_s(sc_.step_s);
     rc.reason(reason.substr(0, 255));
+    for (const auto& f : failures) rc.failures().push_back(failure_command(f));
     grant_writer_->write(&rc);
   }
 
@@ -137,6 +176,7 @@ class SupervisorService {
       return false;
     }
     drain_status();
+    requests_.drain();
     for (const auto& [name, st] : status_) {
       if (st.phase() == constellation::PROC_FAILED) {
         stop_ = name + " failed: " + st.detail().to_string();
@@ -237,6 +277,7 @@ class SupervisorService {
     const auto deadline = Clock::now() + std::chrono::seconds(30);
     while (Clock::now() < deadline && !shutdown_requested()) {
       drain_status();
+      requests_.drain();
       auto it = status_.find("recorder");
       if (it != status_.end() && it->second.phase() >= constellation::PROC_FINISHED) return;
       dds::wait_on(waitset_, std::chrono::milliseconds(200));
@@ -289,6 +330,7 @@ class SupervisorService {
       dds::wait_on(waitset_, std::chrono::milliseconds(200));
       node_.clear_wake();
       drain_status();  // else the status condition stays triggered and this loop spins
+      requests_.drain();
       if (shutdown_requested()) return;
     }
   }
@@ -296,6 +338,8 @@ class SupervisorService {
   const Scenario& sc_;
   SupervisorServiceOptions opts_;
   dds::ServiceNode node_;
+  FailureSchedule schedule_;
+  FailureRequestDesk requests_;
   fdds::DataReader* status_reader_ = nullptr;
   fdds::DataWriter* grant_writer_ = nullptr;
   fdds::WaitSet waitset_;

@@ -5,7 +5,9 @@
 // continuity, relative rate ≤ ω^m, finite-difference relative acceleration ≤ ε^m, ω^p and ε^p equal to the
 // finite differences of Λ^p and ω^p, the segment windows followed exactly, and between two segments one
 // direct eigen-axis slew from the first's ramp-out to the next's ramp-in attitude and a hold there, never
-// nadir.
+// nadir. The plan moves the pointing frame P (P = LVLH at nadir, E(e + r σ) in segment k); the sampled
+// reference relative to LVLH is P ∘ q_n, q_n the nadir attitude, so plan quaternions are compared after ∘ q_n
+// and plan slew axes (P axes) as q̃_n axis q_n in reference axes.
 #include "adcs/guidance.h"
 
 #include <gtest/gtest.h>
@@ -292,10 +294,10 @@ void expect_contiguous_plan(const Guidance& g) {
   }
 }
 
-// Every sample inside [from_s, end) of segment k is in phase "segment k" at exactly E(e + r (t − start)), and
-// no other sample is.
-void expect_segment_followed(const std::vector<Sample>& samples, const ScanSegment& sg, int k,
-                             double from_s) {
+// Every sample inside [from_s, end) of segment k is in phase "segment k" at exactly E(e + r (t − start)) ∘
+// q_n relative to LVLH (q_n the nadir attitude), and no other sample is.
+void expect_segment_followed(const std::vector<Sample>& samples, const ScanSegment& sg, int k, double from_s,
+                             const Quat& qn) {
   const std::string name = "segment " + std::to_string(k);
   const double end_s = sg.start_s + sg.duration_s;
   int inside = 0;
@@ -305,7 +307,7 @@ void expect_segment_followed(const std::vector<Sample>& samples, const ScanSegme
     EXPECT_EQ(s.ref.phase == name, in) << name << " at t = " << s.t_s << " phase " << s.ref.phase;
     if (!in) continue;
     ++inside;
-    const Quat expected = quat_from_euler_321(sg.euler_lvlh_rad + sg.rate_rad_s * (s.t_s - sg.start_s));
+    const Quat expected = quat_from_euler_321(sg.euler_lvlh_rad + sg.rate_rad_s * (s.t_s - sg.start_s)) * qn;
     worst = std::max(worst, angle_between(s.q_rel, expected));
   }
   EXPECT_GT(inside, 0) << name;
@@ -353,10 +355,12 @@ double expected_slew_duration(double angle_rad, double w_max, double e_max) {
 // long; when min_hold_s = 0 it may be missing or last no time, as after a late join), "ramp-in k+1": the slew
 // starts when the ramp-out ends, at rest at segment k's E(e + r (d + T_r/2)), turns about one fixed axis by
 // the angle to segment k+1's E(e + r (σ_j − T_r/2)) (σ_j = 0, or the late join) within the trapezoidal /
-// triangular time, and the reference holds that attitude at rest until the ramp-in. Every sample in between
-// is in the slew and then in the hold, none at nadir. The slew is returned in *slew_out.
+// triangular time, and the reference holds that attitude at rest until the ramp-in. Those are attitudes of
+// the pointing frame P (the plan's, and its axis in P axes); the samples are of P ∘ q_n, turning about
+// q̃_n axis q_n in reference axes. Every sample in between is in the slew and then in the hold, none at nadir.
+// The slew is returned in *slew_out.
 void expect_direct_transition(const Guidance& g, const std::vector<Sample>& samples, int k, double min_hold_s,
-                              GuidancePhase* slew_out = nullptr) {
+                              const Quat& qn, GuidancePhase* slew_out = nullptr) {
   const std::string what = "segment " + std::to_string(k) + " to " + std::to_string(k + 1);
   const auto& plan = g.plan();
   const double w_max = g.spec().max_rate_rad_s;
@@ -395,12 +399,16 @@ void expect_direct_transition(const Guidance& g, const std::vector<Sample>& samp
   EXPECT_LT(angle_between(slew.from_to_lvlh, from), 1e-13) << what;
   EXPECT_NEAR(slew.slew_angle_rad, angle, 1e-12) << what;
   EXPECT_NEAR(slew.end_s - slew.start_s, expected_slew_duration(angle, w_max, e_max), 1e-9) << what;
-  EXPECT_LT(angle_between(g.relative_at(slew.end_s).reference_to_lvlh, target), 1e-12) << what;
+  EXPECT_LT(angle_between(g.relative_at(slew.end_s).reference_to_lvlh, target * qn), 1e-12) << what;
   if (hold) {
     EXPECT_EQ(hold->start_s, slew.end_s) << what;
     EXPECT_LT(angle_between(hold->from_to_lvlh, target), 1e-12) << what;
   }
 
+  // The same slew seen by the samples (reference → LVLH = P ∘ q_n): from from ∘ q_n to target ∘ q_n, about
+  // q̃_n axis q_n in reference axes.
+  const Quat from_ref = from * qn, target_ref = target * qn;
+  const Vec3 axis_ref = qn.conjugate() * slew.slew_axis;
   int in_slew = 0, in_hold = 0, slew_runs = 0;
   std::string prev;
   for (const Sample& s : samples) {
@@ -411,13 +419,13 @@ void expect_direct_transition(const Guidance& g, const std::vector<Sample>& samp
       ++in_slew;
       slew_runs += prev != "slew";
       // About the slew's fixed axis from its start attitude, rate along that axis.
-      const Vec3 turned = rotation_vector(from.conjugate() * s.q_rel);
-      EXPECT_LT(turned.cross(slew.slew_axis).norm(), 1e-12) << what << " at t = " << s.t_s;
-      EXPECT_LT(s.w_rel.cross(slew.slew_axis).norm(), 1e-15) << what << " at t = " << s.t_s;
+      const Vec3 turned = rotation_vector(from_ref.conjugate() * s.q_rel);
+      EXPECT_LT(turned.cross(axis_ref).norm(), 1e-12) << what << " at t = " << s.t_s;
+      EXPECT_LT(s.w_rel.cross(axis_ref).norm(), 1e-15) << what << " at t = " << s.t_s;
     } else if (s.ref.phase == "hold") {
       ++in_hold;
       EXPECT_TRUE(prev == "slew" || prev == "hold") << what << " at t = " << s.t_s;
-      EXPECT_LT(angle_between(s.q_rel, target), 1e-14) << what << " at t = " << s.t_s;
+      EXPECT_LT(angle_between(s.q_rel, target_ref), 1e-14) << what << " at t = " << s.t_s;
       EXPECT_LT(s.w_rel.norm(), 1e-15) << what << " at t = " << s.t_s;
     }
     prev = s.ref.phase;
@@ -450,14 +458,16 @@ TEST(Guidance, SurveyScenarioPlanKeepsTheLimitsAndTheWindows) {
   std::vector<Sample> samples;
   expect_within_limits(g, s0, sc.duration_s, samples, "survey");
   for (int i = 0; i < 2; ++i)
-    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s);
+    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s, sat.q_body_to_lvlh);
   GuidancePhase slew;
-  expect_direct_transition(g, samples, 1, 100.0, &slew);
-  // The roll slew between the routes, from −10 + 0.002 · 600 = −8.8 deg to +10 deg (≈ 20 deg): about +x only,
-  // trapezoidal (Φ > ω^m² / ε^m = 14.4 deg), so it accelerates, coasts at ω^m and brakes.
+  expect_direct_transition(g, samples, 1, 100.0, sat.q_body_to_lvlh, &slew);
+  // The roll slew between the routes, from −10 + 0.002 · 600 = −8.8 deg to +10 deg (≈ 20 deg): about the
+  // pointing frame's +x (LVLH roll) only — body +y for this nadir attitude (body y → LVLH x), the paper's
+  // roll axis — trapezoidal (Φ > ω^m² / ε^m = 14.4 deg), so it accelerates, coasts at ω^m and brakes.
   const double w_max = spec.max_rate_rad_s, e_max = spec.max_accel_rad_s2;
   EXPECT_NEAR(slew.slew_angle_rad / kDeg, 18.8, 1e-3);
   EXPECT_GT(slew.slew_axis.x(), 1 - 1e-12);
+  EXPECT_GT((sat.q_body_to_lvlh.conjugate() * slew.slew_axis).y(), 1 - 1e-12);
   EXPECT_NEAR(slew.slew_accel_time_s, w_max / e_max, 1e-12);
   EXPECT_EQ(slew.slew_peak_rate_rad_s, w_max);
   EXPECT_GT(slew.end_s - slew.start_s, 2 * slew.slew_accel_time_s);
@@ -516,8 +526,8 @@ TEST(Guidance, ShortGapSlewsDirectlyBetweenSegments) {
   std::vector<Sample> samples;
   expect_within_limits(g, s0, 400, samples, "short gap");
   for (int i = 0; i < 2; ++i)
-    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s);
-  expect_direct_transition(g, samples, 1, 3.0);
+    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s, Quat::Identity());
+  expect_direct_transition(g, samples, 1, 3.0, Quat::Identity());
 }
 
 TEST(Guidance, LongGapStillSlewsDirectlyAndHolds) {
@@ -534,8 +544,8 @@ TEST(Guidance, LongGapStillSlewsDirectlyAndHolds) {
   std::vector<Sample> samples;
   expect_within_limits(g, s0, 800, samples, "long gap");
   for (int i = 0; i < 2; ++i)
-    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s);
-  expect_direct_transition(g, samples, 1, 400.0);
+    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s, Quat::Identity());
+  expect_direct_transition(g, samples, 1, 400.0, Quat::Identity());
 }
 
 TEST(Guidance, TooShortGapJoinsTheSegmentLateOnItsTimeLaw) {
@@ -552,10 +562,10 @@ TEST(Guidance, TooShortGapJoinsTheSegmentLateOnItsTimeLaw) {
   EXPECT_LT(join, 210);
   std::vector<Sample> samples;
   expect_within_limits(g, s0, 400, samples, "late join");
-  expect_segment_followed(samples, spec.segments[0], 1, spec.segments[0].start_s);
-  expect_segment_followed(samples, spec.segments[1], 2, std::ceil(join / kDt) * kDt);
+  expect_segment_followed(samples, spec.segments[0], 1, spec.segments[0].start_s, Quat::Identity());
+  expect_segment_followed(samples, spec.segments[1], 2, std::ceil(join / kDt) * kDt, Quat::Identity());
   // Still the direct slew from the ramp-out, now to the late join's attitude, with no time to hold.
-  expect_direct_transition(g, samples, 1, 0.0);
+  expect_direct_transition(g, samples, 1, 0.0, Quat::Identity());
 }
 
 TEST(Guidance, SegmentAtTimeZeroIsJoinedLate) {
@@ -616,8 +626,58 @@ TEST(Guidance, ThreeAxisRatesKeepTheLimits) {
   std::vector<Sample> samples;
   expect_within_limits(g, s0, 800, samples, "three-axis");
   for (int i = 0; i < 2; ++i)
-    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s);
-  expect_direct_transition(g, samples, 1, 50.0);
+    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s, qn);
+  expect_direct_transition(g, samples, 1, 50.0, qn);
+}
+
+TEST(Guidance, SegmentAnglesTurnTheNadirAttitudeAboutTheLvlhAxes) {
+  // [WHEELS]' body axes at nadir: body x → LVLH z, body y → LVLH x, body z → LVLH y (a proper rotation, the
+  // survey scenario's). A roll segment turns that attitude about LVLH x (along track), i.e. about body y —
+  // not about body x, the local vertical.
+  Mat3 body_to_lvlh;
+  body_to_lvlh.col(0) = Vec3::UnitZ();
+  body_to_lvlh.col(1) = Vec3::UnitX();
+  body_to_lvlh.col(2) = Vec3::UnitY();
+  ASSERT_NEAR(body_to_lvlh.determinant(), 1.0, 1e-15);
+  const Quat qn(body_to_lvlh);
+  GuidanceSpec spec;
+  spec.mode = GuidanceMode::kScan;
+  ScanSegment a;
+  a.start_s = 200;
+  a.duration_s = 100;
+  a.euler_lvlh_rad = Vec3(10, 0, 0) * kDeg;
+  spec.segments = {a};
+  const StateVector s0 = orbit0(600e3);
+  const Guidance g(spec, qn, s0);
+  print_plan(g);
+  EXPECT_TRUE(g.plan_warnings().empty());
+  expect_contiguous_plan(g);
+  EXPECT_EQ(phase_names(g), (std::vector<std::string>{"nadir", "slew", "segment 1", "slew", "nadir"}));
+
+  const Vec3 body_x_expected = Eigen::AngleAxisd(10 * kDeg, Vec3::UnitX()) * Vec3::UnitZ();  // (0, −s, c)
+  for (double t : {200.0, 250.0, 299.9}) {
+    const RelativeReference r = g.relative_at(t);
+    EXPECT_EQ(r.phase, "segment 1") << t;
+    EXPECT_LT((r.reference_to_lvlh * Vec3::UnitY() - Vec3::UnitX()).norm(), 1e-15) << t;
+    EXPECT_LT((r.reference_to_lvlh * Vec3::UnitX() - body_x_expected).norm(), 1e-15) << t;
+    // The same through Λ^p and an independently computed LVLH.
+    const StateVector s = kepler_propagate(s0, t, kMu);
+    const Quat l = lvlh_to_eci(s);
+    const GuidanceReference ref = g.at(t, s);
+    EXPECT_LT((ref.reference_to_eci * Vec3::UnitY() - l * Vec3::UnitX()).norm(), 1e-14) << t;
+    EXPECT_LT((ref.reference_to_eci * Vec3::UnitX() - l * body_x_expected).norm(), 1e-14) << t;
+  }
+  // The slews into and out of the roll turn about LVLH x: the body's relative rate is along body y.
+  std::vector<Sample> samples;
+  expect_within_limits(g, s0, 400, samples, "roll of a non-identity nadir");
+  expect_segment_followed(samples, a, 1, a.start_s, qn);
+  int in_slew = 0;
+  for (const Sample& s : samples) {
+    if (s.ref.phase != "slew" || s.w_rel.norm() == 0) continue;
+    ++in_slew;
+    EXPECT_LT(s.w_rel.cross(Vec3::UnitY()).norm(), 1e-15) << s.t_s;
+  }
+  EXPECT_GT(in_slew, 0);
 }
 
 TEST(Guidance, WarnsWhenASegmentItselfExceedsTheRateLimit) {

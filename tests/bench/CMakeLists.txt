@@ -26,6 +26,7 @@ target_link_libraries(environment_bench PRIVATE cs_models Threads::Threads)
 target_compile_definitions(environment_bench PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # adcs_bench: one satellite's full ADCS per simulated second against orbit-only (docs/benchmark.md "ADCS cost").
-add_executable(adcs_bench adcs_bench.cpp)
-target_link_libraries(adcs_bench PRIVATE cs_sim)
-target_compile_definitions(adcs_bench PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(adcs_bench adcs_bench.cpp bench_scenario.cpp)
+target_link_libraries(adcs_bench PRIVATE cs_sim nlohmann_json::nlohmann_json)
+target_compile_definitions(adcs_bench PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                              CS_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

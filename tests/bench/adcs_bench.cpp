@@ -4,6 +4,7 @@
 // prints the pointing errors of the run (mean and σ of δφ and δω per axis inside the scan segments).
 //
 //   adcs_bench [SCENARIO] [--duration S] [--csv FILE]   (FILE: t, phase, mode, δφ°, δω°/s, h, m per step)
+//   adcs_bench --constellation N [--duration S]        (N satellites as processes, with and without ADCS)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,11 @@
 #include <iostream>
 #include <string>
 
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "bench_scenario.h"
 #include "models/environment_models.h"
 #include "scenario/scenario_loader.h"
 #include "sim/satellite_model.h"
@@ -70,13 +76,52 @@ double run(const cs::Scenario& sc, const cs::SatelliteSpec& spec, std::uint64_t 
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// `constellation run` of the benchmark's N-satellite scenario (no recorder), with or without every
+// satellite's ADCS; returns sim_seconds_per_wall_second (0 when the run failed).
+double constellation_speed(int n, double duration_s, bool adcs, int domain) {
+  cs::bench::BenchScenarioParams p;
+  p.satellites = n;
+  p.duration_s = duration_s;
+  p.domain_id = domain;
+  p.recording = false;
+  p.adcs = adcs;
+  const std::string dir = "/tmp/adcs_bench-" + std::to_string(n) + (adcs ? "-adcs" : "-orbit");
+  std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+  std::ofstream(dir + "/scenario.yaml") << cs::bench::bench_scenario_yaml(p);
+  const std::string cmd = std::string(CS_BIN_DIR) + "/constellation run " + dir + "/scenario.yaml --out " +
+                          dir + "/out --quiet > " + dir + "/run.log 2>&1";
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << "adcs_bench: run failed, see " << dir << "/run.log" << std::endl;
+    return 0;
+  }
+  std::ifstream in(dir + "/out/summary.json");
+  return nlohmann::json::parse(in)["sim_seconds_per_wall_second"].get<double>();
+}
+
+int constellation_comparison(int n, double duration_s) {
+  std::printf("%d satellites as processes, %.0f simulated s, no recorder (2 runs each, best kept):\n", n,
+              duration_s);
+  double orbit = 0, adcs = 0;
+  for (int trial = 0; trial < 2; ++trial) {
+    orbit = std::max(orbit, constellation_speed(n, duration_s, false, 92));
+    adcs = std::max(adcs, constellation_speed(n, duration_s, true, 93));
+  }
+  if (orbit <= 0 || adcs <= 0) return 1;
+  std::printf("  orbit only  : %8.0fx real time\n", orbit);
+  std::printf("  full ADCS   : %8.0fx real time  (x%.2f slower)\n", adcs, orbit / adcs);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string path = std::string(CS_SOURCE_DIR) + "/scenarios/wheels-survey-600km.yaml";
   double duration = -1;
+  int constellation_n = 0;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) {
+    if (!std::strcmp(argv[i], "--constellation") && i + 1 < argc) {
+      constellation_n = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) {
       g_csv = std::fopen(argv[++i], "w");
     } else if (!std::strcmp(argv[i], "--duration") && i + 1 < argc) {
       duration = std::atof(argv[++i]);
@@ -84,6 +129,7 @@ int main(int argc, char** argv) {
       path = argv[i];
     }
   }
+  if (constellation_n > 0) return constellation_comparison(constellation_n, duration > 0 ? duration : 1200);
   const cs::Scenario sc = cs::load_scenario(path);
   const cs::SatelliteSpec& spec = sc.satellites.at(0);
   if (!spec.adcs) {

@@ -58,6 +58,26 @@ std::string bench_scenario_yaml(const BenchScenarioParams& p) {
         << "    orbit:\n"
         << "      elements: {altitude_m: 500e3, e: 0, i_deg: 53, raan_deg: " << raan
         << ", true_anomaly_deg: " << nu << "}\n";
+      if (p.adcs) {
+        // The hardware and ADCS of scenarios/wheels-survey-600km.yaml, holding nadir (guidance default).
+        y << "    inertia_kg_m2: [38, 47, 51]\n"
+             "    wheels: {layout: ge-pyramid, gamma_deg: 72, rotor_inertia_kg_m2: 0.02, max_torque_Nm: "
+             "0.2,\n"
+             "             max_momentum_Nms: 10, dry_friction_Nm: 2e-4}\n"
+             "    magnetorquers: {max_dipole_Am2: 200}\n"
+             "    sensors:\n"
+             "      star_tracker: {period_s: 0.25, noise_rad: 1e-5}\n"
+             "      gyro: {noise_rad_s: 1e-6}\n"
+             "      wheel_speed: {period_s: 0.1, noise_rad_s: 0.01}\n"
+             "      magnetometer: {noise_T: 1e-7}\n"
+             "    adcs:\n"
+             "      period_s: 2\n"
+             "      attitude_law: {b: [1, 1, 1], c: [0.08, 0.08, 0.08], k_1_s2: [0.04, 0.04, 0.04], p: [1, "
+             "1, 1],\n"
+             "                     rate_damping_1_s: [0.32, 0.32, 0.32], integral_limit: [2e-4, 2e-4, "
+             "2e-4]}\n"
+             "      friction_observer: {time_constant_s: 2}\n";
+      }
     }
   }
   return y.str();

@@ -10,6 +10,7 @@ struct BenchScenarioParams {
   double step_s = 1;
   int domain_id = 40;
   bool recording = true;  // recording: {enabled: ...}; true is what `constellation run` does by default
+  bool adcs = false;      // every satellite with the [WHEELS] survey satellite's wheels, sensors and ADCS
 };
 
 // Number of orbit planes used for n satellites: the largest divisor of n not above sqrt(n).
