@@ -30,12 +30,7 @@ bool by_step(const ScheduledFailure& a, const ScheduledFailure& b) { return a.st
 
 }  // namespace
 
-std::uint64_t effective_step_of(double t_s, double step_s) {
-  const double x = std::ceil(t_s / step_s - 1e-9);
-  if (!(x > 0)) return 0;
-  if (x >= 1.8e19) return std::numeric_limits<std::uint64_t>::max();
-  return static_cast<std::uint64_t>(x);
-}
+std::uint64_t effective_step_of(double t_s, double step_s) { return step_at_or_after(t_s, step_s); }
 
 bool request_is_for_run(const std::string& request_run_id, const std::string& run_id) {
   return request_run_id.empty() || request_run_id == run_id;

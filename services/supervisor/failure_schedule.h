@@ -47,7 +47,8 @@ struct FailureVerdict {
 };
 
 // The smallest step k with k * step_s >= t_s (to 1e-9 of a step, so that k * step_s written with 17 digits
-// maps back to k): the step at whose start a failure at t_s takes effect.
+// maps back to k): the step at whose start a failure at t_s takes effect. The one rule of scenario.h
+// (step_at_or_after), which the single-process reference uses too.
 std::uint64_t effective_step_of(double t_s, double step_s);
 
 // A request names its run; an empty run id means "whatever run receives it".

@@ -87,7 +87,7 @@ for name in run run-lz4; do
 done
 
 exec "$PY" - "$WORK_DIR" "$SOURCE" <<'PY'
-import json, os, struct, sys
+import json, os, re, struct, sys
 
 work, source = sys.argv[1], sys.argv[2]
 passed = failed = 0
@@ -153,11 +153,16 @@ def check_run(name, label):
     bad = [s["name"] for s in d["schemas"] if s["encoding"] != "omgidl" or s["data_bytes"] == 0]
     check(not bad and d["schemas"], f"{label}: {len(d['schemas'])} schemas, every one 'omgidl' with non-empty data", str(bad))
     mism = []
+    idl_dir = os.path.join(source, "idl")
+    idl_texts = {f: open(os.path.join(idl_dir, f), encoding="utf-8").read()
+                 for f in os.listdir(idl_dir) if f.endswith(".idl")}
     for s in d["schemas"]:
-        idl = os.path.join(source, "idl", s["name"].split("::")[-1] + ".idl")
-        if not os.path.isfile(idl) or open(idl, encoding="utf-8").read() != s["data"]:
+        # The file that declares the type (FailureDecision lives in FailureRequest.idl).
+        short = s["name"].split("::")[-1]
+        declaring = [t for t in idl_texts.values() if re.search(r"\bstruct\s+" + short + r"\b", t)]
+        if not declaring or s["data"] not in declaring:
             mism.append(s["name"])
-    check(not mism, f"{label}: every schema's data is the text of idl/<Type>.idl and parses with @foxglove/omgidl-parser", str(mism))
+    check(not mism, f"{label}: every schema's data is the text of the idl/*.idl declaring the type and parses with @foxglove/omgidl-parser", str(mism))
     bad = [c["topic"] for c in d["channels"] if c["message_encoding"] != "cdr"]
     check(not bad and d["channels"], f"{label}: {len(d['channels'])} channels, every one 'cdr'", str(bad))
     bad = [c["topic"] for c in d["channels"]

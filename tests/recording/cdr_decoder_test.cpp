@@ -349,28 +349,47 @@ TEST(CdrDecoder, AdcsTelemetryWithDoubleSequences) {
   const std::size_t counts[][3] = {{0, 0, 0}, {1, 0, 8}, {3, 3, 3}, {4, 2, 0}, {8, 8, 8}, {2, 5, 1}};
   for (int v = 0; v < kVariants; ++v) {
     SCOPED_TRACE(v);
+    const std::size_t n = counts[v][0], m = counts[v][1], f = counts[v][2];
     constellation::AdcsTelemetry a;
     a.sat_id(text(std::size_t(v * 5 + 2) % 33, v));
     a.step(42ULL + v);
     a.t_s(value(v, 0));
     for (int k = 0; k < 3; ++k) a.attitude_error_rad()[k] = value(v, 1 + k);
     for (int k = 0; k < 3; ++k) a.rate_error_rad_s()[k] = value(v, 4 + k);
-    for (std::size_t k = 0; k < counts[v][0]; ++k) a.wheel_momentum_Nms().push_back(value(v, 7 + int(k)));
-    for (std::size_t k = 0; k < counts[v][1]; ++k) a.wheel_torque_Nm().push_back(value(v, 15 + int(k)));
-    for (std::size_t k = 0; k < counts[v][2]; ++k) a.friction_estimate_Nm().push_back(value(v, 23 + int(k)));
+    for (std::size_t k = 0; k < m; ++k) a.wheel_speed_rad_s().push_back(value(v, 40 + int(k)));
+    for (std::size_t k = 0; k < n; ++k) a.wheel_momentum_Nms().push_back(value(v, 7 + int(k)));
+    for (std::size_t k = 0; k < f; ++k) a.wheel_command_Nm().push_back(value(v, 50 + int(k)));
+    for (std::size_t k = 0; k < m; ++k) a.wheel_torque_Nm().push_back(value(v, 15 + int(k)));
+    for (std::size_t k = 0; k < f; ++k) a.friction_estimate_Nm().push_back(value(v, 23 + int(k)));
+    for (int k = 0; k < 3; ++k) a.cluster_momentum_body_Nms()[k] = value(v, 60 + k);
+    for (int k = 0; k < 3; ++k) a.required_torque_body_Nm()[k] = value(v, 63 + k);
     for (int k = 0; k < 3; ++k) a.dipole_Am2()[k] = value(v, 31 + k);
     a.mode(text(std::size_t(v * 7) % 33, v + 5));
+    a.guidance_phase(text(std::size_t(v * 3) % 33, v + 9));
+    for (std::size_t k = 0; k < n; ++k) a.active_wheels().push_back(static_cast<std::uint16_t>(k + 1));
+    for (std::size_t k = 0; k < f; ++k) a.detected_wheels().push_back(static_cast<std::uint16_t>(8 - k));
+    a.unloading(v % 2 == 1);
     Expected e;
     e.s("sat_id", a.sat_id().to_string(), true)
         .u("step", IdlKind::kUInt64, a.step())
         .d("t_s", a.t_s())
         .dv("attitude_error_rad", a.attitude_error_rad())
         .dv("rate_error_rad_s", a.rate_error_rad_s())
+        .dv("wheel_speed_rad_s", a.wheel_speed_rad_s())
         .dv("wheel_momentum_Nms", a.wheel_momentum_Nms())
+        .dv("wheel_command_Nm", a.wheel_command_Nm())
         .dv("wheel_torque_Nm", a.wheel_torque_Nm())
         .dv("friction_estimate_Nm", a.friction_estimate_Nm())
+        .dv("cluster_momentum_body_Nms", a.cluster_momentum_body_Nms())
+        .dv("required_torque_body_Nm", a.required_torque_body_Nm())
         .dv("dipole_Am2", a.dipole_Am2())
-        .s("mode", a.mode().to_string());
+        .s("mode", a.mode().to_string())
+        .s("guidance_phase", a.guidance_phase().to_string());
+    for (std::size_t k = 0; k < a.active_wheels().size(); ++k)
+      e.u("active_wheels[" + std::to_string(k) + "]", IdlKind::kUInt16, a.active_wheels()[k]);
+    for (std::size_t k = 0; k < a.detected_wheels().size(); ++k)
+      e.u("detected_wheels[" + std::to_string(k) + "]", IdlKind::kUInt16, a.detected_wheels()[k]);
+    e.u("unloading", IdlKind::kBool, a.unloading() ? 1 : 0);
     check<constellation::AdcsTelemetryPubSubType>("AdcsTelemetry.idl", "constellation::AdcsTelemetry", a, e);
   }
 }
@@ -869,6 +888,14 @@ TEST(CdrDecoder, CsvLayoutWidensSequencesToTheLongest) {
 TEST(IdlFieldUnits, EveryIdlField) {
   const std::map<std::string, std::string> kUnits = {
       {"accepted", ""},
+      {"active_wheels", ""},
+      {"cluster_momentum_body_Nms", "N*m*s"},
+      {"detected_wheels", ""},
+      {"guidance_phase", ""},
+      {"required_torque_body_Nm", "N*m"},
+      {"unloading", ""},
+      {"wheel_command_Nm", "N*m"},
+      {"wheel_speed_rad_s", "rad/s"},
       {"altitude_m", "m"},
       {"at_t_s", "s"},
       {"atmosphere_corotates", ""},
