@@ -11,7 +11,8 @@ namespace cs {
 Vec3 gravity_gradient_torque_Nm(const Mat3& inertia_body_kgm2, const Vec3& r_body_m, double mu_m3_s2) {
   const double r = r_body_m.norm();
   if (!(r > 0)) return Vec3::Zero();
-  return 3 * mu_m3_s2 / std::pow(r, 5) * r_body_m.cross(inertia_body_kgm2 * r_body_m);
+  const double r2 = r * r;
+  return 3 * mu_m3_s2 / (r2 * r2 * r) * r_body_m.cross(inertia_body_kgm2 * r_body_m);
 }
 
 Vec3 magnetorquer_torque_Nm(const Vec3& dipole_body_Am2, const Vec3& b_body_T) {
@@ -83,34 +84,47 @@ void AttitudeDynamics::derivative(double t_s, const double* y, double* dy, const
   if (in.position_eci_m)
     torque += gravity_gradient_torque_Nm(inertia_, r_eci_from_body.transpose() * in.position_eci_m(t_s), mu_);
 
-  // [J D_r; D_rᵀ diag(J_r)] over the free wheels, in fixed-capacity storage (no allocation).
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3 + kMaxWheels, 3 + kMaxWheels>;
-  using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 + kMaxWheels, 1>;
-  int free[kMaxWheels];
-  int k = 0;
-  for (int p = 0; p < n; ++p)
-    if (!wheels_.health(p).stuck) free[k++] = p;
-  Small m = Small::Zero(3 + k, 3 + k);
-  SmallVec rhs(3 + k);
-  m.topLeftCorner<3, 3>() = inertia_;
-  rhs.head<3>() = torque;
+  // Eliminating Ω̇_p = (m_p − m^f_p)/J_r,p − a_pᵀ ω̇ of the free wheels from the body row gives
+  // (J − Σ_free J_r a aᵀ) ω̇ = M − Σ_free a_p (m_p − m^f_p): the platform inertia (a stuck rotor stays in it)
+  // is inverted once per set of stuck wheels, not at every evaluation.
+  const Mat3& platform_inv = platform_inverse();
   const bool no_cmd = in.wheel_torque_command_Nm.size() == 0;
-  for (int j = 0; j < k; ++j) {
-    const int p = free[j];
-    const WheelProperties& wp = wheels_.wheel(p);
-    const Vec3 d = wp.rotor_inertia_kgm2 * wp.axis_body;
-    m.block<3, 1>(0, 3 + j) = d;
-    m.block<1, 3>(3 + j, 0) = d.transpose();
-    m(3 + j, 3 + j) = wp.rotor_inertia_kgm2;
+  double net[kMaxWheels];
+  for (int p = 0; p < n; ++p) {
+    if (wheels_.health(p).stuck) {
+      net[p] = 0.0;
+      continue;
+    }
     const double cmd = no_cmd ? 0.0 : in.wheel_torque_command_Nm[p];
-    rhs[3 + j] = wheels_.motor_torque_Nm(p, cmd, speed[p]) - wheels_.friction_torque_Nm(p, speed[p]);
+    net[p] = wheels_.motor_torque_Nm(p, cmd, speed[p]) - wheels_.friction_torque_Nm(p, speed[p]);
+    torque -= wheels_.wheel(p).axis_body * net[p];
   }
-  const SmallVec x = m.ldlt().solve(rhs);
-  dy[4] = x[0];
-  dy[5] = x[1];
-  dy[6] = x[2];
-  for (int p = 0; p < n; ++p) dy[7 + p] = 0.0;
-  for (int j = 0; j < k; ++j) dy[7 + free[j]] = x[3 + j];
+  const Vec3 wdot = platform_inv * torque;
+  dy[4] = wdot.x();
+  dy[5] = wdot.y();
+  dy[6] = wdot.z();
+  for (int p = 0; p < n; ++p) {
+    const WheelProperties& wp = wheels_.wheel(p);
+    dy[7 + p] = wheels_.health(p).stuck ? 0.0 : net[p] / wp.rotor_inertia_kgm2 - wp.axis_body.dot(wdot);
+  }
+}
+
+const Mat3& AttitudeDynamics::platform_inverse() const {
+  unsigned mask = 0;
+  for (int p = 0; p < wheels_.size(); ++p)
+    if (wheels_.health(p).stuck) mask |= 1u << p;
+  if (!platform_valid_ || mask != platform_stuck_mask_) {
+    Mat3 platform = inertia_;
+    for (int p = 0; p < wheels_.size(); ++p) {
+      if (mask & (1u << p)) continue;
+      const WheelProperties& wp = wheels_.wheel(p);
+      platform -= wp.rotor_inertia_kgm2 * wp.axis_body * wp.axis_body.transpose();
+    }
+    platform_inv_ = platform.inverse();
+    platform_stuck_mask_ = mask;
+    platform_valid_ = true;
+  }
+  return platform_inv_;
 }
 
 Vec3 AttitudeDynamics::angular_momentum_body_Nms(const AttitudeState& s) const {

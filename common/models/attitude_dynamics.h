@@ -6,8 +6,10 @@
 //   J_r,p (a_pᵀ ω̇ + Ω̇_p)     = m_p − m^f_p          (every wheel that is not stuck)
 //   Ω̇_p = 0                                       (stuck wheel: its row is removed, the body takes the
 //   reaction)
-// solved each evaluation as the (3 + n_free) symmetric linear system [J D_r; D_rᵀ diag(J_r)] (LDLᵀ); it is
-// regular iff J − Σ J_r a aᵀ (the inertia without the rotors' spin inertia) is positive definite.
+// solved each evaluation by eliminating the free rotors: (J − Σ_free J_r a aᵀ) ω̇ = M − Σ_free a_p (m_p −
+// m^f_p), Ω̇_p = (m_p − m^f_p)/J_r − a_pᵀ ω̇ (the Schur complement of [J D_r; D_rᵀ diag(J_r)]); it is regular
+// iff J − Σ J_r a aᵀ (the inertia without the rotors' spin inertia) is positive definite. The 3×3 inverse is
+// cached per set of stuck wheels.
 // M^gg = 3 μ / r⁵ (r_b × J r_b), r_b = position in body axes.
 // Magnetorquers: M^m = L × B (the physical torque on a dipole L in the field B, both in body axes). The paper
 // writes M^m = −L × B: a dipole command from the paper's laws must be negated (L_here = −L_paper).
@@ -66,9 +68,14 @@ class AttitudeDynamics {
   void lock_stuck_wheels(AttitudeState& s) const;
 
  private:
+  const Mat3& platform_inverse() const;  // (J − Σ_free J_r a aᵀ)⁻¹ for the current stuck set
+
   Mat3 inertia_;
   WheelCluster wheels_;
   double mu_;
+  mutable Mat3 platform_inv_ = Mat3::Identity();
+  mutable unsigned platform_stuck_mask_ = 0;
+  mutable bool platform_valid_ = false;
 };
 
 // Fixed-step classical RK4, sub-stepped inside each advance_to (steps ≤ max_step_s, equal within a call), the
