@@ -509,10 +509,10 @@ GuidanceSpec two_segments(double second_start_s, const Vec3& second_euler_deg) {
   return spec;
 }
 
-TEST(Guidance, ShortGapSlewsDirectlyBetweenSegments) {
-  // Back to nadir and out again would need ≈ 41 s; the gap between the ramps leaves 33 s, the direct 20.6 deg
-  // slew takes ≈ 29 s: slew, hold ≈ 4 s, ramp-in, exactly as for any gap and without a warning.
-  const GuidanceSpec spec = two_segments(185, Vec3(10, -5, 0));
+// Two segments `second_start_s` apart: one direct slew and a hold between them, no warning, whatever the gap.
+void expect_direct_plan_between_two_segments(double second_start_s, double sample_until_s, double min_hold_s,
+                                             const std::string& label) {
+  const GuidanceSpec spec = two_segments(second_start_s, Vec3(10, -5, 0));
   const StateVector s0 = orbit0(600e3);
   const Guidance g(spec, Quat::Identity(), s0);
   print_plan(g);
@@ -524,28 +524,21 @@ TEST(Guidance, ShortGapSlewsDirectlyBetweenSegments) {
             (std::vector<std::string>{"nadir", "slew", "ramp-in 1", "segment 1", "ramp-out 1", "slew", "hold",
                                       "ramp-in 2", "segment 2", "ramp-out 2", "slew", "nadir"}));
   std::vector<Sample> samples;
-  expect_within_limits(g, s0, 400, samples, "short gap");
+  expect_within_limits(g, s0, sample_until_s, samples, label.c_str());
   for (int i = 0; i < 2; ++i)
     expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s, Quat::Identity());
-  expect_direct_transition(g, samples, 1, 3.0, Quat::Identity());
+  expect_direct_transition(g, samples, 1, min_hold_s, Quat::Identity());
+}
+
+TEST(Guidance, ShortGapSlewsDirectlyBetweenSegments) {
+  // Back to nadir and out again would need ≈ 41 s; the gap between the ramps leaves 33 s, the direct 20.6 deg
+  // slew takes ≈ 29 s: slew, hold ≈ 4 s, ramp-in, exactly as for any gap and without a warning.
+  expect_direct_plan_between_two_segments(185, 400, 3.0, "short gap");
 }
 
 TEST(Guidance, LongGapStillSlewsDirectlyAndHolds) {
   // Room to return to nadir and come out again many times over: still one direct slew and a long hold.
-  const GuidanceSpec spec = two_segments(600, Vec3(10, -5, 0));
-  const StateVector s0 = orbit0(600e3);
-  const Guidance g(spec, Quat::Identity(), s0);
-  print_plan(g);
-  EXPECT_TRUE(g.plan_warnings().empty());
-  expect_contiguous_plan(g);
-  EXPECT_EQ(phase_names(g),
-            (std::vector<std::string>{"nadir", "slew", "ramp-in 1", "segment 1", "ramp-out 1", "slew", "hold",
-                                      "ramp-in 2", "segment 2", "ramp-out 2", "slew", "nadir"}));
-  std::vector<Sample> samples;
-  expect_within_limits(g, s0, 800, samples, "long gap");
-  for (int i = 0; i < 2; ++i)
-    expect_segment_followed(samples, spec.segments[i], i + 1, spec.segments[i].start_s, Quat::Identity());
-  expect_direct_transition(g, samples, 1, 400.0, Quat::Identity());
+  expect_direct_plan_between_two_segments(600, 800, 400.0, "long gap");
 }
 
 TEST(Guidance, TooShortGapJoinsTheSegmentLateOnItsTimeLaw) {
