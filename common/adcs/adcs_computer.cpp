@@ -178,7 +178,10 @@ void AdcsComputer::control_step(const AdcsReference& ref, bool magnetic_tick) {
     unloading_dipole_Am2_.setZero();
     compensation_Nm_.setZero();
     const Vec3 H = in.cluster_momentum_body_N_m_s;
-    if (can_unload && geometry_.max_dipole_Am2 > 0 && adcs_.dump_impulse_Nms > 0 && H.norm() > 1e-9) {
+    // Not while the reference manoeuvres: the momentum the wheels then hold is the body's slew momentum,
+    // handed back when the slew ends, and dumping it would only disturb the slew.
+    if (can_unload && !ref.manoeuvring && geometry_.max_dipole_Am2 > 0 && adcs_.dump_impulse_Nms > 0 &&
+        H.norm() > 1e-9) {
       const UnloadingCommand c = magnetic_unloading(H, std::min(adcs_.dump_impulse_Nms, H.norm()),
                                                     magnetic_period_s_, b_meas_, geometry_.max_dipole_Am2);
       if (c.active) {

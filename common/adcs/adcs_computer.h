@@ -30,6 +30,7 @@ struct AdcsReference {
   Quat reference_to_eci = Quat::Identity();
   Vec3 omega_ref_rad_s = Vec3::Zero();  // reference axes
   Vec3 eps_ref_rad_s2 = Vec3::Zero();   // reference axes
+  bool manoeuvring = false;  // a slew or ramp of the plan: the wheels' momentum is the body's, not to dump
 };
 
 // Why a wheel is not used.

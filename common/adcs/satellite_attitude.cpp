@@ -157,6 +157,8 @@ void SatelliteAttitude::run_events(double t, const StateVector& orbit, const Env
     const GuidanceReference g1 = guidance_->at(t + T, two_body_ahead(orbit, T, mu_));
     const Quat ref1_to_ref0 = g.reference_to_eci.conjugate() * g1.reference_to_eci;
     AdcsReference ref = to_reference(g);
+    ref.manoeuvring = g.phase.rfind("slew", 0) == 0 || g.phase.rfind("ramp", 0) == 0 ||
+                      g1.phase.rfind("slew", 0) == 0 || g1.phase.rfind("ramp", 0) == 0;
     ref.eps_ref_rad_s2 = (ref1_to_ref0 * g1.omega_ref_rad_s - g.omega_ref_rad_s) / T;
     adcs_->control_step(ref, magnetic_tick);
     ++next_u_;

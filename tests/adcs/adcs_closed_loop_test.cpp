@@ -205,3 +205,46 @@ TEST(AdcsClosedLoop, FrictionIncreaseIsEstimatedInTheLoop) {
 
 }  // namespace
 }  // namespace cs
+
+namespace cs {
+namespace {
+
+// |H| of the cluster after `steps` of the survey scenario held at nadir, with or without unloading, with a
+// constant disturbance torque from an aerodynamic centre-of-pressure offset (a 1 m² plate 0.3 m off).
+void cluster_momentum_after(double dump_impulse_Nms, std::uint64_t steps, double* out) {
+  std::string text = read_text_file(kFast);
+  auto replace = [&text](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("unloading: {dump_impulse_Nms: 0.005}",
+          "unloading: {dump_impulse_Nms: " + std::to_string(dump_impulse_Nms) + "}");
+  replace("mode: scan", "mode: nadir");
+  // Drop the scan segments (only allowed in scan mode).
+  const auto seg = text.find("        segments:\n");
+  ASSERT_NE(seg, std::string::npos);
+  auto end = text.find('\n', seg) + 1;
+  while (text.compare(end, 12, "          - ") == 0) end = text.find('\n', end) + 1;
+  text.erase(seg, end - seg);
+  replace("    mass_kg: 250\n",
+          "    mass_kg: 250\n    aero:\n      plates: [{normal_body: [0, 1, 0], area_m2: 1.0, "
+          "center_of_pressure_m: [0.3, 0, 0]}]\n");
+  const Scenario sc = load_scenario_text(text, kFast);
+  EnvironmentModels env(sc.environment);
+  SatelliteModel m(sc, sc.satellites[0], sc.environment);
+  for (std::uint64_t k = 0; k < steps; ++k)
+    m.advance(env.sample(m.state(), m.t_s()), static_cast<double>(k + 1));
+  *out = m.telemetry()->cluster_momentum_body_Nms.norm();
+}
+
+TEST(AdcsClosedLoop, MagneticUnloadingKeepsTheClusterMomentumDown) {
+  double without = 0, with = 0;
+  cluster_momentum_after(0, 5800, &without);
+  cluster_momentum_after(0.005, 5800, &with);
+  std::printf("|H| after one orbit at nadir: %.3e N m s without unloading, %.3e with\n", without, with);
+  EXPECT_LT(with, 0.2 * without);
+}
+
+}  // namespace
+}  // namespace cs
