@@ -98,7 +98,7 @@ SatelliteAttitude::SatelliteAttitude(const SatelliteSpec& spec, double mu_m3_s2,
                                      double t0_s, const StateVector& orbit0_eci)
     : spec_(spec), mu_(mu_m3_s2) {
   if (!spec.inertia_kg_m2) throw std::invalid_argument("SatelliteAttitude: '" + spec.id + "' has no inertia");
-  AttitudeDynamics dyn(*spec.inertia_kg_m2, cluster_of(spec), mu_m3_s2);
+  AttitudeDynamics dyn(*spec.inertia_kg_m2, cluster_of(spec), mu_m3_s2, spec.flexible_modes);
   const WheelModelSettings& ws = dyn.wheels().settings();
   const double h_max = std::min(ws.friction_smoothing_time_s, ws.saturation_time_s);
   const AttitudeState s0 = initial_state(spec, orbit0_eci);

@@ -19,26 +19,48 @@ Vec3 magnetorquer_torque_Nm(const Vec3& dipole_body_Am2, const Vec3& b_body_T) {
   return dipole_body_Am2.cross(b_body_T);
 }
 
-AttitudeDynamics::AttitudeDynamics(const Mat3& inertia_body_kgm2, WheelCluster wheels, double mu_m3_s2)
-    : inertia_(inertia_body_kgm2), wheels_(std::move(wheels)), mu_(mu_m3_s2) {
+AttitudeDynamics::AttitudeDynamics(const Mat3& inertia_body_kgm2, WheelCluster wheels, double mu_m3_s2,
+                                   std::vector<FlexibleMode> flexible_modes)
+    : inertia_(inertia_body_kgm2),
+      wheels_(std::move(wheels)),
+      mu_(mu_m3_s2),
+      modes_(std::move(flexible_modes)) {
+  if (modes_.size() > static_cast<std::size_t>(kMaxFlexibleModes))
+    throw std::invalid_argument("AttitudeDynamics: at most " + std::to_string(kMaxFlexibleModes) +
+                                " flexible modes");
+  for (const FlexibleMode& f : modes_) {
+    if (!(f.modal_inertia_kgm2 > 0) || !(f.frequency_rad_s > 0) || !(f.damping_ratio >= 0) ||
+        !f.coupling_body_kgm2.allFinite())
+      throw std::invalid_argument("AttitudeDynamics: a flexible mode needs μ > 0, ω > 0, δ >= 0, finite d");
+  }
   if (!inertia_.allFinite() || (inertia_ - inertia_.transpose()).norm() > 1e-12 * inertia_.norm())
     throw std::invalid_argument("AttitudeDynamics: inertia must be finite and symmetric");
   const WheelAxes a = wheels_.axes_body();
   Mat3 platform = inertia_;
   for (int p = 0; p < wheels_.size(); ++p)
     platform -= wheels_.wheel(p).rotor_inertia_kgm2 * a.col(p) * a.col(p).transpose();
+  for (const FlexibleMode& f : modes_)
+    platform -= f.coupling_body_kgm2 * f.coupling_body_kgm2.transpose() / f.modal_inertia_kgm2;
   Eigen::LLT<Mat3> llt(platform);
   if (llt.info() != Eigen::Success || platform.eigenvalues().real().minCoeff() <= 0)
-    throw std::invalid_argument("AttitudeDynamics: J - sum J_r a a^T must be positive definite");
+    throw std::invalid_argument(
+        "AttitudeDynamics: J - sum J_r a a^T - sum d d^T / mu must be positive definite (rotors and panel "
+        "couplings larger than the body)");
 }
 
 Eigen::VectorXd AttitudeDynamics::to_vector(const AttitudeState& s) const {
   if (s.wheel_speed_rad_s.size() != wheels_.size())
     throw std::invalid_argument("AttitudeDynamics: state has " + std::to_string(s.wheel_speed_rad_s.size()) +
                                 " wheel speeds for " + std::to_string(wheels_.size()) + " wheels");
+  const int m = mode_count();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m);
+  const Eigen::VectorXd& q = s.flex_q.size() == 0 ? zero : s.flex_q;
+  const Eigen::VectorXd& qd = s.flex_rate.size() == 0 ? zero : s.flex_rate;
+  if (q.size() != m || qd.size() != m)
+    throw std::invalid_argument("AttitudeDynamics: state has the wrong number of flexible coordinates");
   Eigen::VectorXd y(state_size());
   y << s.q_body_to_eci.w(), s.q_body_to_eci.x(), s.q_body_to_eci.y(), s.q_body_to_eci.z(), s.omega_body_rad_s,
-      s.wheel_speed_rad_s;
+      s.wheel_speed_rad_s, q, qd;
   return y;
 }
 
@@ -47,7 +69,9 @@ AttitudeState AttitudeDynamics::from_vector(const Eigen::VectorXd& y) const {
   AttitudeState s;
   s.q_body_to_eci = Quat(y[0], y[1], y[2], y[3]);
   s.omega_body_rad_s = y.segment<3>(4);
-  s.wheel_speed_rad_s = y.tail(wheels_.size());
+  s.wheel_speed_rad_s = y.segment(7, wheels_.size());
+  s.flex_q = y.segment(7 + wheels_.size(), mode_count());
+  s.flex_rate = y.tail(mode_count());
   return s;
 }
 
@@ -73,11 +97,15 @@ void AttitudeDynamics::derivative(double t_s, const double* y, double* dy, const
   dy[2] = dq.y();
   dy[3] = dq.z();
 
-  Vec3 h_body = Vec3::Zero();
+  const int nm = mode_count();
+  const double* fq = y + 7 + n;
+  const double* fqd = fq + nm;
+  Vec3 h_body = Vec3::Zero();  // H + D_q q̇
   for (int p = 0; p < n; ++p) {
     const WheelProperties& wp = wheels_.wheel(p);
     h_body += wp.axis_body * (wp.rotor_inertia_kgm2 * speed[p]);
   }
+  for (int j = 0; j < nm; ++j) h_body += modes_[j].coupling_body_kgm2 * fqd[j];
   const Mat3 r_eci_from_body = Quat(qw, qv.x(), qv.y(), qv.z()).normalized().toRotationMatrix();
   Vec3 torque = in.disturbance_body_Nm - w.cross(inertia_ * w + h_body);
   torque += magnetorquer_torque_Nm(in.dipole_body_Am2, r_eci_from_body.transpose() * in.b_field_eci_T);
@@ -99,6 +127,14 @@ void AttitudeDynamics::derivative(double t_s, const double* y, double* dy, const
     net[p] = wheels_.motor_torque_Nm(p, cmd, speed[p]) - wheels_.friction_torque_Nm(p, speed[p]);
     torque -= wheels_.wheel(p).axis_body * net[p];
   }
+  // Panels: q̈_j = −(2δω q̇ + ω² q)_j − d_jᵀ ω̇ / μ_j, so the body row gains + Σ d_j (2δω q̇ + ω² q)_j.
+  double restoring[kMaxFlexibleModes];
+  for (int j = 0; j < nm; ++j) {
+    const FlexibleMode& f = modes_[j];
+    restoring[j] =
+        2 * f.damping_ratio * f.frequency_rad_s * fqd[j] + f.frequency_rad_s * f.frequency_rad_s * fq[j];
+    torque += f.coupling_body_kgm2 * restoring[j];
+  }
   const Vec3 wdot = platform_inv * torque;
   dy[4] = wdot.x();
   dy[5] = wdot.y();
@@ -106,6 +142,11 @@ void AttitudeDynamics::derivative(double t_s, const double* y, double* dy, const
   for (int p = 0; p < n; ++p) {
     const WheelProperties& wp = wheels_.wheel(p);
     dy[7 + p] = wheels_.health(p).stuck ? 0.0 : net[p] / wp.rotor_inertia_kgm2 - wp.axis_body.dot(wdot);
+  }
+  for (int j = 0; j < nm; ++j) {
+    dy[7 + n + j] = fqd[j];
+    dy[7 + n + nm + j] =
+        -restoring[j] - modes_[j].coupling_body_kgm2.dot(wdot) / modes_[j].modal_inertia_kgm2;
   }
 }
 
@@ -120,6 +161,8 @@ const Mat3& AttitudeDynamics::platform_inverse() const {
       const WheelProperties& wp = wheels_.wheel(p);
       platform -= wp.rotor_inertia_kgm2 * wp.axis_body * wp.axis_body.transpose();
     }
+    for (const FlexibleMode& f : modes_)
+      platform -= f.coupling_body_kgm2 * f.coupling_body_kgm2.transpose() / f.modal_inertia_kgm2;
     platform_inv_ = platform.inverse();
     platform_stuck_mask_ = mask;
     platform_valid_ = true;
@@ -128,7 +171,10 @@ const Mat3& AttitudeDynamics::platform_inverse() const {
 }
 
 Vec3 AttitudeDynamics::angular_momentum_body_Nms(const AttitudeState& s) const {
-  return inertia_ * s.omega_body_rad_s + wheels_.momentum_body_Nms(s.wheel_speed_rad_s);
+  Vec3 g = inertia_ * s.omega_body_rad_s + wheels_.momentum_body_Nms(s.wheel_speed_rad_s);
+  for (int j = 0; j < mode_count() && j < s.flex_rate.size(); ++j)
+    g += modes_[j].coupling_body_kgm2 * s.flex_rate[j];
+  return g;
 }
 
 Vec3 AttitudeDynamics::angular_momentum_eci_Nms(const AttitudeState& s) const {
@@ -141,6 +187,18 @@ double AttitudeDynamics::kinetic_energy_J(const AttitudeState& s) const {
   for (int p = 0; p < wheels_.size(); ++p) {
     const double jr = wheels_.wheel(p).rotor_inertia_kgm2, om = s.wheel_speed_rad_s[p];
     e += jr * wheels_.wheel(p).axis_body.dot(w) * om + 0.5 * jr * om * om;
+  }
+  for (int j = 0; j < mode_count() && j < s.flex_rate.size(); ++j)
+    e += w.dot(modes_[j].coupling_body_kgm2) * s.flex_rate[j] +
+         0.5 * modes_[j].modal_inertia_kgm2 * s.flex_rate[j] * s.flex_rate[j];
+  return e;
+}
+
+double AttitudeDynamics::flexible_potential_energy_J(const AttitudeState& s) const {
+  double e = 0;
+  for (int j = 0; j < mode_count() && j < s.flex_q.size(); ++j) {
+    const FlexibleMode& f = modes_[j];
+    e += 0.5 * f.modal_inertia_kgm2 * f.frequency_rad_s * f.frequency_rad_s * s.flex_q[j] * s.flex_q[j];
   }
   return e;
 }
@@ -190,7 +248,7 @@ void AttitudePropagator::advance_to(double t_s, const AttitudeInputs& in) {
   if (in.wheel_torque_command_Nm.size() != 0 &&
       in.wheel_torque_command_Nm.size() != dynamics_.wheels().size())
     throw std::invalid_argument("AttitudePropagator: one torque command per wheel needed");
-  using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7 + kMaxWheels, 1>;
+  using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7 + kMaxWheels + 2 * kMaxFlexibleModes, 1>;
   const Eigen::VectorXd y0 = dynamics_.to_vector(state_);
   State y = y0, k1(y.size()), k2(y.size()), k3(y.size()), k4(y.size()), tmp(y.size());
   const double t0 = t_;

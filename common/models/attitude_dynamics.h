@@ -17,16 +17,30 @@
 #include <Eigen/Dense>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "math/vector_types.h"
 #include "models/wheel_cluster.h"
 
 namespace cs {
 
+// One flexible (solar-panel) mode of eq. 3: generalised coordinate q_j with modal inertia μ_j (A^q), natural
+// frequency ω_j (W_q = ω_j²), damping ratio δ_j (V_q = 2 δ_j ω_j) and coupling column d_j of D_q (body axes):
+// G = Jω + H + D_q q̇, D_qᵀ ω̇ + A^q q̈ = −A^q (V_q q̇ + W_q q).
+struct FlexibleMode {
+  double modal_inertia_kgm2 = 1;           // μ_j
+  double frequency_rad_s = 1;              // ω_j (of the mode clamped at the body)
+  double damping_ratio = 0;                // δ_j
+  Vec3 coupling_body_kgm2 = Vec3::Zero();  // d_j
+};
+inline constexpr int kMaxFlexibleModes = 6;
+
 struct AttitudeState {
   Quat q_body_to_eci = Quat::Identity();  // (w, x, y, z)
   Vec3 omega_body_rad_s = Vec3::Zero();   // body rate relative to ECI, body axes
   Eigen::VectorXd wheel_speed_rad_s;      // Ω_p relative to the body, one per wheel
+  Eigen::VectorXd flex_q;                 // q_j, one per flexible mode (empty: none)
+  Eigen::VectorXd flex_rate;              // q̇_j
 };
 
 // Held constant over one advance_to call (piecewise-constant environment samples), except the position.
@@ -45,14 +59,18 @@ class AttitudeDynamics {
  public:
   static constexpr double kMuEarth = 3.986004418e14;
   // Throws std::invalid_argument unless J is symmetric and J − Σ J_r a aᵀ positive definite.
-  AttitudeDynamics(const Mat3& inertia_body_kgm2, WheelCluster wheels, double mu_m3_s2 = kMuEarth);
+  AttitudeDynamics(const Mat3& inertia_body_kgm2, WheelCluster wheels, double mu_m3_s2 = kMuEarth,
+                   std::vector<FlexibleMode> flexible_modes = {});
 
   const Mat3& inertia_body_kgm2() const { return inertia_; }
   const WheelCluster& wheels() const { return wheels_; }
   WheelCluster& wheels() { return wheels_; }
 
-  // y = (Λw, Λx, Λy, Λz, ω_body, Ω_1..Ω_n), size 7 + n.
-  int state_size() const { return 7 + wheels_.size(); }
+  const std::vector<FlexibleMode>& flexible_modes() const { return modes_; }
+  int mode_count() const { return static_cast<int>(modes_.size()); }
+
+  // y = (Λw, Λx, Λy, Λz, ω_body, Ω_1..Ω_n, q_1..q_m, q̇_1..q̇_m), size 7 + n + 2m.
+  int state_size() const { return 7 + wheels_.size() + 2 * mode_count(); }
   Eigen::VectorXd to_vector(const AttitudeState& s) const;
   AttitudeState from_vector(const Eigen::VectorXd& y) const;
   // ẏ(t, y) for an ODE integrator (e.g. wrapped into a SUNDIALS N_Vector right-hand side).
@@ -60,10 +78,11 @@ class AttitudeDynamics {
   // The same into dy (both of state_size()), without allocation.
   void derivative(double t_s, const double* y, double* dy, const AttitudeInputs& in) const;
 
-  Vec3 angular_momentum_body_Nms(const AttitudeState& s) const;  // G = Jω + H
+  Vec3 angular_momentum_body_Nms(const AttitudeState& s) const;  // G = Jω + H + D_q q̇
   Vec3 angular_momentum_eci_Nms(const AttitudeState& s) const;   // R(Λ) G
-  // ½ ωᵀJω + Σ J_r (a_pᵀω) Ω_p + ½ Σ J_r Ω_p² (body + rotors).
+  // ½ ωᵀJω + Σ J_r (a_pᵀω) Ω_p + ½ Σ J_r Ω_p² + ωᵀ D_q q̇ + ½ Σ μ_j q̇_j² (body + rotors + panels).
   double kinetic_energy_J(const AttitudeState& s) const;
+  double flexible_potential_energy_J(const AttitudeState& s) const;  // ½ Σ μ_j ω_j² q_j²
   // Sets Ω_p = 0 for stuck wheels and changes ω so that G is unchanged (the instantaneous lock).
   void lock_stuck_wheels(AttitudeState& s) const;
 
@@ -73,6 +92,7 @@ class AttitudeDynamics {
   Mat3 inertia_;
   WheelCluster wheels_;
   double mu_;
+  std::vector<FlexibleMode> modes_;
   mutable Mat3 platform_inv_ = Mat3::Identity();
   mutable unsigned platform_stuck_mask_ = 0;
   mutable bool platform_valid_ = false;

@@ -11,6 +11,7 @@
 #include "math/kepler.h"
 #include "math/vector_types.h"
 #include "models/aero_plates.h"
+#include "models/attitude_dynamics.h"
 #include "models/environment_models.h"
 #include "models/orbit_propagator.h"
 #include "models/wheel_cluster.h"
@@ -130,6 +131,7 @@ struct SatelliteSpec {
   InitialOrbit orbit;
   // Attitude hardware and ADCS (issue 5 groundwork: loaded and validated, not used by the services yet).
   std::optional<Mat3> inertia_kg_m2;  // J, body axes, rotors included; required by wheels/magnetorquers/adcs
+  std::vector<FlexibleMode> flexible_modes;  // solar-panel modes of eq. 3 (needs inertia_kg_m2)
   std::optional<WheelsSpec> wheels;
   std::optional<MagnetorquersSpec> magnetorquers;
   SensorsSpec sensors;  // defaults unless `sensors` is given

@@ -108,8 +108,8 @@ PerWheel per_wheel(const Value& v, std::size_t n, const Range& range) {
   return out;
 }
 
-const std::vector<std::string> kAttitudeHardwareKeys = {"inertia_kg_m2", "wheels", "magnetorquers", "sensors",
-                                                        "adcs"};
+const std::vector<std::string> kAttitudeHardwareKeys = {"inertia_kg_m2", "wheels", "magnetorquers",
+                                                        "sensors",       "adcs",   "flexible_modes"};
 const std::vector<std::string> kAdcsKeys = {"period_s",     "magnetic_period_s", "distribution",
                                             "attitude_law", "friction_observer", "unloading",
                                             "guidance",     "failure_detection"};
@@ -474,7 +474,7 @@ class Loader {
   // -------------------
   void read_attitude_hardware(const Map& m, SatelliteSpec& sat) {
     if (const auto x = m.get("inertia_kg_m2")) sat.inertia_kg_m2 = read_inertia(*x);
-    for (const char* key : {"wheels", "magnetorquers", "adcs"}) {
+    for (const char* key : {"wheels", "magnetorquers", "adcs", "flexible_modes"}) {
       if (m.has(key) && !sat.inertia_kg_m2) {
         m.fail_at_key(key,
                       "needs inertia_kg_m2 (the body inertia of the attitude dynamics) in this satellite");
@@ -484,6 +484,7 @@ class Loader {
       sat.wheels = read_wheels(*x);
       check_inertia_with_rotors(*m.get("inertia_kg_m2"), *sat.inertia_kg_m2, *sat.wheels);
     }
+    if (const auto x = m.get("flexible_modes")) read_flexible_modes(*x, sat);
     if (const auto x = m.get("magnetorquers")) {
       const Map mm = x->map({"max_dipole_Am2"});
       MagnetorquersSpec t;
@@ -551,6 +552,39 @@ class Loader {
              " kg m^2 break the triangle inequality (the largest must not exceed the sum of the other two)");
     }
     return j;
+  }
+
+  // Eq. 3's panel modes: {modal_inertia_kg_m2, frequency_hz, damping_ratio, coupling_kg_m2}. The attitude
+  // integrator's 50 ms RK4 step needs ω_j h ≤ 1 (frequency_hz ≤ 3.18); J − Σ J_r a aᵀ − Σ d dᵀ/μ must stay
+  // positive definite (the panels' coupling smaller than the body).
+  void read_flexible_modes(const Value& v, SatelliteSpec& sat) {
+    const std::vector<Value> items = v.list();
+    if (items.size() > static_cast<std::size_t>(kMaxFlexibleModes))
+      v.fail("at most " + std::to_string(kMaxFlexibleModes) + " flexible modes, got " +
+             std::to_string(items.size()));
+    Mat3 platform = *sat.inertia_kg_m2;
+    if (sat.wheels)
+      for (const WheelProperties& p : sat.wheels->wheels)
+        platform -= p.rotor_inertia_kgm2 * p.axis_body * p.axis_body.transpose();
+    for (const Value& item : items) {
+      const Map fm = item.map({"modal_inertia_kg_m2", "frequency_hz", "damping_ratio", "coupling_kg_m2"});
+      FlexibleMode f;
+      f.modal_inertia_kgm2 = fm.require("modal_inertia_kg_m2").number(Range::positive());
+      const Value freq = fm.require("frequency_hz");
+      const double hz = freq.number(Range::positive());
+      if (hz > 1.0 / (2 * M_PI * 0.05))
+        freq.fail("at most " + format_number(1.0 / (2 * M_PI * 0.05)) +
+                  " Hz: the attitude is integrated with 50 ms RK4 steps (omega h <= 1)");
+      f.frequency_rad_s = 2 * M_PI * hz;
+      if (const auto d = fm.get("damping_ratio")) f.damping_ratio = d->number(Range::closed(0, 1));
+      f.coupling_body_kgm2 = vec3(fm.require("coupling_kg_m2").numbers(3));
+      platform -= f.coupling_body_kgm2 * f.coupling_body_kgm2.transpose() / f.modal_inertia_kgm2;
+      sat.flexible_modes.push_back(f);
+    }
+    const double smallest = Eigen::SelfAdjointEigenSolver<Mat3>(platform).eigenvalues()[0];
+    if (!(smallest > 0))
+      v.fail("J - sum J_r a a^T - sum d d^T / mu is not positive definite (smallest eigenvalue " +
+             format_number(smallest) + " kg m^2): the panels' coupling_kg_m2 is too large for this inertia");
   }
 
   static void check_inertia_with_rotors(const Value& at, const Mat3& j, const WheelsSpec& w) {

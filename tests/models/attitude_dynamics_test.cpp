@@ -279,3 +279,74 @@ TEST(AttitudeDynamics, RejectsBadInputs) {
 
 }  // namespace
 }  // namespace cs
+
+namespace cs {
+namespace {
+
+// Eq. 3 with flexible modes: a body with two undamped panel modes and spinning wheels conserves G_eci and the
+// total energy T + V; one mode coupled about one principal axis oscillates at ω / √(1 − d²/(μ J)) (body free,
+// the closed form of the 2-DOF system J ω̇ + d q̈ = 0, d ω̇ + μ q̈ = −μ ω² q); damping dissipates.
+TEST(AttitudeDynamics, FlexibleModesConserveMomentumAndEnergy) {
+  const Mat3 j = tilted_inertia();
+  const WheelCluster c = WheelCluster::ge_pyramid(72 * M_PI / 180, frictionless());
+  std::vector<FlexibleMode> modes(2);
+  modes[0] = {5.0, 2 * M_PI * 0.4, 0.0, Vec3(0, 6, 1)};
+  modes[1] = {3.0, 2 * M_PI * 1.1, 0.0, Vec3(2, 0, -3)};
+  AttitudeState s0 = state(Vec3(0.02, -0.03, 0.01), Eigen::Vector4d(50, -20, 10, 30));
+  s0.flex_q = Eigen::Vector2d(0.01, -0.02);
+  s0.flex_rate = Eigen::Vector2d(0.0, 0.05);
+  const AttitudeDynamics dyn(j, c, kMu, modes);
+  AttitudePropagator prop(dyn, 0, s0, 0.002);
+  const Vec3 g0 = dyn.angular_momentum_eci_Nms(s0);
+  const double e0 = dyn.kinetic_energy_J(s0) + dyn.flexible_potential_energy_J(s0);
+  prop.advance_to(200, {});
+  const AttitudeState& s = prop.state();
+  EXPECT_LT((dyn.angular_momentum_eci_Nms(s) - g0).norm() / g0.norm(), 1e-10);
+  EXPECT_LT(std::abs(dyn.kinetic_energy_J(s) + dyn.flexible_potential_energy_J(s) - e0) / e0, 1e-9);
+  EXPECT_GT(std::abs(s.flex_q[0] - s0.flex_q[0]), 1e-4);  // the panels did move
+}
+
+TEST(AttitudeDynamics, FlexibleModeCoupledFrequency) {
+  const Mat3 j = Vec3(100, 80, 60).asDiagonal();
+  const double mu = 4, w = 2 * M_PI * 0.5, d = 10;  // d²/(μ J_z) = 100 / 240
+  const AttitudeDynamics dyn(j, WheelCluster(), kMu, {FlexibleMode{mu, w, 0.0, Vec3(0, 0, d)}});
+  AttitudeState s0 = state(Vec3::Zero(), Eigen::VectorXd(0));
+  s0.flex_q = Eigen::VectorXd::Constant(1, 0.01);
+  s0.flex_rate = Eigen::VectorXd::Zero(1);
+  AttitudePropagator prop(dyn, 0, s0, 0.002);
+  // Zero crossings of q over 20 s give the period.
+  std::vector<double> crossings;
+  double prev = s0.flex_q[0], t = 0;
+  for (int k = 1; k <= 20000; ++k) {
+    prop.advance_to(k * 0.001, {});
+    const double q = prop.state().flex_q[0];
+    if ((prev > 0) != (q > 0)) crossings.push_back(t + 0.001 * prev / (prev - q));
+    prev = q;
+    t = k * 0.001;
+  }
+  ASSERT_GE(crossings.size(), 10u);
+  const double period =
+      2 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+  const double expected = 2 * M_PI / (w / std::sqrt(1 - d * d / (mu * j(2, 2))));
+  EXPECT_NEAR(period, expected, 1e-6 * expected);
+  EXPECT_NEAR(prop.state().omega_body_rad_s.head<2>().norm(), 0, 1e-15);  // only the z axis moves
+}
+
+TEST(AttitudeDynamics, FlexibleModeDampingDissipates) {
+  const Mat3 j = Vec3(100, 80, 60).asDiagonal();
+  const AttitudeDynamics dyn(j, WheelCluster(), kMu, {FlexibleMode{4, 2 * M_PI * 0.5, 0.05, Vec3(0, 0, 10)}});
+  AttitudeState s0 = state(Vec3::Zero(), Eigen::VectorXd(0));
+  s0.flex_q = Eigen::VectorXd::Constant(1, 0.01);
+  s0.flex_rate = Eigen::VectorXd::Zero(1);
+  AttitudePropagator prop(dyn, 0, s0, 0.01);
+  const double e0 = dyn.kinetic_energy_J(s0) + dyn.flexible_potential_energy_J(s0);
+  prop.advance_to(30, {});
+  const double e1 = dyn.kinetic_energy_J(prop.state()) + dyn.flexible_potential_energy_J(prop.state());
+  EXPECT_LT(e1, 0.05 * e0);  // δ ω t ≈ 4.7 over 30 s
+  EXPECT_NEAR(dyn.angular_momentum_body_Nms(prop.state()).norm(), 0, 1e-12);
+  EXPECT_THROW(AttitudeDynamics(j, WheelCluster(), kMu, {FlexibleMode{1, 1, 0, Vec3(0, 0, 8)}}),
+               std::invalid_argument);  // d²/μ = 64 > J_z = 60
+}
+
+}  // namespace
+}  // namespace cs

@@ -266,7 +266,7 @@ TEST(AdcsKeys, UnknownKeySuggestsTheNewKeys) {
   EXPECT_EQ(
       c.what,
       "adcs.yaml:10:5: key 'satellites[0].wheel': unknown key, did you mean 'wheels'? (allowed here: id, "
-      "mass_kg, aero, attitude, orbit, inertia_kg_m2, wheels, magnetorquers, sensors, adcs)");
+      "mass_kg, aero, attitude, orbit, inertia_kg_m2, wheels, magnetorquers, sensors, adcs, flexible_modes)");
   const Caught f = load_error(kHead + kSat + "failure: []\n");
   EXPECT_SCENARIO_ERROR(f, 10, 1, "failure");
   EXPECT_CONTAINS(f.what, "did you mean 'failures'?");
@@ -298,6 +298,34 @@ TEST(AdcsKeys, InertiaErrors) {
                                    "    wheels: {rotor_inertia_kg_m2: 0.2, max_momentum_Nms: 10}\n");
   EXPECT_SCENARIO_ERROR(rotors, 10, 20, "satellites[0].inertia_kg_m2");
   EXPECT_CONTAINS(rotors.what, "without the rotors' spin inertia) is not positive definite");
+}
+
+TEST(AdcsKeys, FlexibleModes) {
+  const Scenario sc =
+      load_scenario_text(kHead + kSat + kInertiaWheels +
+                             "    flexible_modes:\n"
+                             "      - {modal_inertia_kg_m2: 5, frequency_hz: 0.4, damping_ratio: 0.005,"
+                             " coupling_kg_m2: [0, 6, 1]}\n",
+                         "adcs.yaml");
+  ASSERT_EQ(sc.satellites[0].flexible_modes.size(), 1u);
+  const FlexibleMode& f = sc.satellites[0].flexible_modes[0];
+  EXPECT_EQ(f.modal_inertia_kgm2, 5);
+  EXPECT_NEAR(f.frequency_rad_s, 2 * M_PI * 0.4, 1e-15);
+  EXPECT_EQ(f.damping_ratio, 0.005);
+  EXPECT_EQ(f.coupling_body_kgm2, Vec3(0, 6, 1));
+  const Caught fast = load_error(
+      kHead + kSat + kInertiaWheels +
+      "    flexible_modes: [{modal_inertia_kg_m2: 5, frequency_hz: 4, coupling_kg_m2: [0, 1, 0]}]\n");
+  EXPECT_SCENARIO_ERROR(fast, 12, 61, "satellites[0].flexible_modes[0].frequency_hz");
+  EXPECT_CONTAINS(fast.what, "50 ms RK4 steps");
+  const Caught big = load_error(
+      kHead + kSat + kInertiaWheels +
+      "    flexible_modes: [{modal_inertia_kg_m2: 1, frequency_hz: 1, coupling_kg_m2: [0, 9, 0]}]\n");
+  EXPECT_SCENARIO_ERROR(big, 12, 21, "satellites[0].flexible_modes");
+  EXPECT_CONTAINS(big.what, "coupling_kg_m2 is too large");
+  const Caught none = load_error(kHead + kSat + "    flexible_modes: []\n");
+  EXPECT_SCENARIO_ERROR(none, 10, 5, "satellites[0].flexible_modes");
+  EXPECT_CONTAINS(none.what, "needs inertia_kg_m2");
 }
 
 TEST(AdcsKeys, HardwareNeedsInertiaAndAdcsNeedsWheels) {
