@@ -42,4 +42,17 @@ struct InjectCommandOptions {
 void add_inject_command(CLI::App& app, InjectCommandOptions& o);
 int inject_command(const InjectCommandOptions& o);
 
+struct SweepCommandOptions {
+  std::string scenario;
+  std::string out_dir;
+  int jobs = 2;
+  double at_s = 300;
+  std::string mode = "off";
+  std::string cases;  // empty: all 11
+  int domain_base = 100;
+};
+
+void add_sweep_command(CLI::App& app, SweepCommandOptions& o);
+int sweep_command(const SweepCommandOptions& o);
+
 }  // namespace cs

@@ -1,5 +1,6 @@
 // constellation: the user's command line — run a scenario as a set of processes, validate a scenario, inject
-// a wheel failure into a running run, read recordings (info, export, digest, replay, plot, schedule).
+// a wheel failure into a running run, sweep wheel failures, read recordings (info, export, digest, replay,
+// plot, schedule).
 #include <iostream>
 
 #include "commands.h"
@@ -17,6 +18,8 @@ int main(int argc, char** argv) {
   cs::add_validate_command(app, validate_scenario);
   cs::InjectCommandOptions inject;
   cs::add_inject_command(app, inject);
+  cs::SweepCommandOptions sweep;
+  cs::add_sweep_command(app, sweep);
   cs::RecordingCommandOptions rec;
   cs::add_recording_commands(app, rec);
   CLI11_PARSE(app, argc, argv);
@@ -24,5 +27,6 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("run")) return cs::run_command(run);
   if (app.got_subcommand("validate")) return cs::validate_command(validate_scenario);
   if (app.got_subcommand("inject")) return cs::inject_command(inject);
+  if (app.got_subcommand("sweep")) return cs::sweep_command(sweep);
   return 2;
 }

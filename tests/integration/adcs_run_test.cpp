@@ -83,5 +83,26 @@ TEST(AdcsRun, ScheduledFailuresReconfigureTheAdcsAndMatchTheSingleProcessReferen
   EXPECT_GE(events["mode_change"], 2);
 }
 
+// `constellation sweep` runs the failure cases as parallel processes and tabulates them: with the paper's
+// geometry the pair (2, 3) that survives the loss of 1 and 4 flies the routes, the pair (3, 4) does not.
+TEST(AdcsRun, SweepTabulatesFailureCasesRunAsParallelProcesses) {
+  const std::string out = temp_dir("adcs-sweep");
+  CliRun r =
+      run_cli({"sweep", kSurvey, "--out", out, "--cases", "nominal,fail-1-2,fail-1-4", "--domain-base", "84"},
+              out + "/sweep.log", 300);
+  ASSERT_EQ(r.exit_code, 0) << read_file(out + "/sweep.log");
+  const std::string table = read_file(out + "/table.md");
+  auto row = [&table](const std::string& name) {
+    const auto at = table.find("| " + name + " |");
+    EXPECT_NE(at, std::string::npos) << name << "\n" << table;
+    return at == std::string::npos ? std::string() : table.substr(at, table.find('\n', at) - at);
+  };
+  EXPECT_NE(row("nominal").find("| yes | 4-wheel"), std::string::npos) << row("nominal");
+  EXPECT_NE(row("fail-1-4").find("| yes | 2-wheel+mtq"), std::string::npos) << row("fail-1-4");
+  EXPECT_NE(row("fail-1-2").find("| **no** |"), std::string::npos) << row("fail-1-2");
+  const auto summary = read_json(out + "/summary.json");
+  EXPECT_FALSE(summary.empty());
+}
+
 }  // namespace
 }  // namespace cs::test

@@ -88,7 +88,8 @@ TEST(ScenarioErrors, UnknownKeySuggestsClosest) {
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 7, 5, "satellites[0].mas_kg");
   EXPECT_EQ(c.what,
             "inline.yaml:7:5: key 'satellites[0].mas_kg': unknown key, did you mean 'mass_kg'? (allowed "
-            "here: id, mass_kg, aero, attitude, orbit, inertia_kg_m2, wheels, magnetorquers, sensors, adcs)");
+            "here: id, mass_kg, aero, attitude, orbit, inertia_kg_m2, wheels, magnetorquers, sensors, adcs, "
+            "flexible_modes)");
 }
 
 TEST(ScenarioErrors, UnknownKeyInFlowMapping) {
