@@ -7,6 +7,7 @@ PACKAGES=(
   libfastrtps-dev fastddsgen fastdds-tools   # Fast DDS 2.9: DDS middleware, IDL code generator, shm/discovery tools
   default-jre-headless                       # runs fastddsgen (a Java program)
   libeigen3-dev                              # vectors, matrices, quaternions
+  libslicot-dev                              # SLICOT SB02OD: Riccati solver of the formation LQR (pulls LAPACK, BLAS)
   libsundials-dev                            # ARKODE explicit adaptive Runge-Kutta integrator
   libyaml-cpp-dev                            # scenario files
   libcli11-dev                               # command-line parsing of every executable

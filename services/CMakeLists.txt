@@ -17,10 +17,12 @@ target_link_libraries(supervisor PRIVATE cs_dds cs_digest cs_failure_schedule nl
 add_executable(constellation constellation/main.cpp constellation/run_command.cpp constellation/validate_command.cpp
                              constellation/recording_commands.cpp constellation/replay_command.cpp
                              constellation/plot_command.cpp constellation/inject_command.cpp constellation/run_finder.cpp
-                             constellation/schedule_command.cpp constellation/sweep_command.cpp)
-target_link_libraries(constellation PRIVATE cs_dds cs_recording nlohmann_json::nlohmann_json)
+                             constellation/schedule_command.cpp constellation/sweep_command.cpp
+                             constellation/study_command.cpp)
+target_link_libraries(constellation PRIVATE cs_dds cs_recording cs_formation nlohmann_json::nlohmann_json)
 target_compile_definitions(constellation PRIVATE CS_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/plot_run.py"
-                                                 CS_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/tools/sweep/wheel_failure_sweep.py")
+                                                 CS_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/tools/sweep/wheel_failure_sweep.py"
+                                                 CS_ELLIPSOID_PLOT="${PROJECT_SOURCE_DIR}/tools/plot/plot_ellipsoid.py")
 
 add_executable(recorder recorder/main.cpp recorder/recorder_service.cpp recorder/run_tap.cpp
                         recorder/recording_sink.cpp)

@@ -2,6 +2,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -53,6 +54,19 @@ struct SweepCommandOptions {
 };
 
 void add_sweep_command(CLI::App& app, SweepCommandOptions& o);
+
+struct StudyCommandOptions {
+  std::string scenario;
+  std::string out_dir;
+  double density_kg_m3 = 0;  // 0: the scenario's constant density, else 1e-11
+  int grid_points = 33;
+  double r_min = 1e12, r_max = 1e16;
+  std::vector<double> sigma;  // empty: [AERO]'s σ
+  bool sigma_sweep = false;
+};
+
+void add_study_command(CLI::App& app, StudyCommandOptions& o);
+int study_command(const StudyCommandOptions& o);
 int sweep_command(const SweepCommandOptions& o);
 
 }  // namespace cs

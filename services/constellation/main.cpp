@@ -1,6 +1,6 @@
 // constellation: the user's command line — run a scenario as a set of processes, validate a scenario, inject
-// a wheel failure into a running run, sweep wheel failures, read recordings (info, export, digest, replay,
-// plot, schedule).
+// a wheel failure into a running run, sweep wheel failures, study the LQR weights, read recordings (info,
+// export, digest, replay, plot, schedule).
 #include <iostream>
 
 #include "commands.h"
@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   cs::add_inject_command(app, inject);
   cs::SweepCommandOptions sweep;
   cs::add_sweep_command(app, sweep);
+  cs::StudyCommandOptions study;
+  cs::add_study_command(app, study);
   cs::RecordingCommandOptions rec;
   cs::add_recording_commands(app, rec);
   CLI11_PARSE(app, argc, argv);
@@ -28,5 +30,6 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("validate")) return cs::validate_command(validate_scenario);
   if (app.got_subcommand("inject")) return cs::inject_command(inject);
   if (app.got_subcommand("sweep")) return cs::sweep_command(sweep);
+  if (app.got_subcommand("study")) return cs::study_command(study);
   return 2;
 }

@@ -1,0 +1,3 @@
+if(TARGET cs_formation)
+  cs_unit_test(formation_tests cs_formation)
+endif()
