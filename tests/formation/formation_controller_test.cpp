@@ -15,12 +15,19 @@ namespace {
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
-TEST(FormationController, Section32ManoeuvreConvergesInTheLinearModel) {
+// [AERO] §3.2: 340 km circular, ρ = 1e-11 kg/m³ constant, S = 0.6 m², m = 26 kg, target c̃ = (0, 0, 100, 0,
+// 10, 0).
+FormationControllerConfig paper_case() {
   const double mu = 3.986004418e14, a = 6371e3 + 340e3;
   FormationControllerConfig cfg;
   cfg.omega_rad_s = std::sqrt(mu / (a * a * a));
   cfg.k_m_s2 = 1e-11 * (mu / a) * 0.6 / 26;
   cfg.target = {0, 0, 100, 0, 10, 0};
+  return cfg;
+}
+
+TEST(FormationController, Section32ManoeuvreConvergesInTheLinearModel) {
+  const FormationControllerConfig cfg = paper_case();
   const FormationController ctl(cfg);
   const double period_s = 10, orbit_s = 2 * M_PI / cfg.omega_rad_s;
   // Exact discretisation of ẋ = A x + B u with u held: [Φ Γ] from exp([[A, B], [0, 0]] T).
@@ -54,11 +61,7 @@ TEST(FormationController, Section32ManoeuvreConvergesInTheLinearModel) {
 }
 
 TEST(FormationController, FeasibleCommandsAreRealisedExactly) {
-  const double mu = 3.986004418e14, a = 6371e3 + 340e3;
-  FormationControllerConfig cfg;
-  cfg.omega_rad_s = std::sqrt(mu / (a * a * a));
-  cfg.k_m_s2 = 1e-11 * (mu / a) * 0.6 / 26;
-  cfg.target = {0, 0, 100, 0, 10, 0};
+  const FormationControllerConfig cfg = paper_case();
   const FormationController ctl(cfg);
   RelativeState s = hcw_state(cfg.target, cfg.omega_rad_s, 500);
   s.r_lvlh_m += Vec3(2, -1, 3);  // a small deviation: a small, feasible command
