@@ -124,10 +124,13 @@ class EnvironmentService : public fdds::DataReaderListener {
     fdds::SubscriptionMatchedStatus sm;
     state_reader_->get_subscription_matched_status(sm);
     if (sm.current_count < static_cast<int>(sc_.satellites.size())) return false;
+    // Each satellite's samples are read by that satellite and, when recording, by the recorder: both must
+    // be matched on this side before the first sample goes out (volatile readers get nothing sent earlier).
+    const int sample_readers = 1 + (sc_.recording.enabled ? 1 : 0);
     for (auto& [id, w] : sample_writers_) {
       fdds::PublicationMatchedStatus pm;
       w->get_publication_matched_status(pm);
-      if (pm.current_count < 1) return false;
+      if (pm.current_count < sample_readers) return false;
     }
     fdds::SubscriptionMatchedStatus rcm;
     node_.run_control_reader()->get_subscription_matched_status(rcm);

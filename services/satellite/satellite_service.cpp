@@ -181,7 +181,12 @@ class SatelliteService : public fdds::DataReaderListener {
       sample_reader_->get_subscription_matched_status(sm);
       fdds::SubscriptionMatchedStatus rcm;
       node_.run_control_reader()->get_subscription_matched_status(rcm);
-      if (have_model_ && pm.current_count >= 1 && sm.current_count >= 1 && rcm.current_count >= 1) {
+      // The states are read by the environment and, when recording, by the recorder: the writer must see
+      // both. With the recorder alone matched, state 0 could go out before the environment's reader is
+      // matched on this side — lost to it (volatile) and the run stalls at step 0.
+      const int state_readers = 1 + (sc_.recording.enabled ? 1 : 0);
+      if (have_model_ && pm.current_count >= state_readers && sm.current_count >= 1 &&
+          rcm.current_count >= 1) {
         model_ = std::make_unique<SatelliteModel>(sc_, spec_, env_);
         // Matching is done: from now on only data and grants wake the loop.
         waitset_.detach_condition(*writer_cond_);
