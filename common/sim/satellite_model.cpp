@@ -21,7 +21,7 @@ SpacecraftConfig spacecraft_of(const SatelliteSpec& spec) {
 }  // namespace
 
 SatelliteModel::SatelliteModel(const Scenario& sc, const SatelliteSpec& spec, const EnvironmentConfig& env)
-    : orbit_(spacecraft_of(spec), env, sc.integrator, 0.0, initial_state_eci(sc, spec)) {
+    : id_(spec.id), orbit_(spacecraft_of(spec), env, sc.integrator, 0.0, initial_state_eci(sc, spec)) {
   if (spec.inertia_kg_m2)
     attitude_ =
         std::make_unique<SatelliteAttitude>(spec, env.gravity.mu_m3_s2, sc.run.seed, 0.0, orbit_.state());
@@ -30,6 +30,16 @@ SatelliteModel::SatelliteModel(const Scenario& sc, const SatelliteSpec& spec, co
 std::string SatelliteModel::apply_failure(int wheel_1based, WheelFailureMode mode, double magnitude) {
   if (!attitude_) return "this satellite has no wheels";
   return attitude_->apply_failure(wheel_1based, mode, magnitude);
+}
+
+std::vector<std::string> SatelliteModel::apply_scheduled_failures(const Scenario& sc, std::uint64_t k) {
+  std::vector<std::string> errors;
+  for (const FailureSpec& f : sc.failures) {
+    if (f.satellite != id_ || failure_step(sc, f) != k) continue;
+    const std::string e = apply_failure(f.wheel, f.mode, f.magnitude_Nm);
+    if (!e.empty()) errors.push_back(e);
+  }
+  return errors;
 }
 
 void SatelliteModel::advance(const EnvironmentSampleData& sample_at_tk, double t_next_s) {

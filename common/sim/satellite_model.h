@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "adcs/satellite_attitude.h"
 #include "models/satellite_orbit_model.h"
@@ -20,6 +21,9 @@ class SatelliteModel {
 
   // Failure of a wheel (1-based) from step k on: "" when applied, else why not.
   std::string apply_failure(int wheel_1based, WheelFailureMode mode, double magnitude);
+  // The scenario's failures of this satellite whose effective step is k, in file order (as the supervisor
+  // puts them into the grants); returns the reasons of those not applied.
+  std::vector<std::string> apply_scheduled_failures(const Scenario& sc, std::uint64_t k);
   void advance(const EnvironmentSampleData& sample_at_tk, double t_next_s);
   void advance_continuous(const EnvironmentModels& env, double t_next_s);  // orbit-only reference mode
 
@@ -32,6 +36,7 @@ class SatelliteModel {
   std::optional<AttitudeTelemetry> telemetry() const;
 
  private:
+  std::string id_;
   SatelliteOrbitModel orbit_;
   std::unique_ptr<SatelliteAttitude> attitude_;
 };

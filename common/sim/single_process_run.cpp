@@ -41,10 +41,7 @@ SingleProcessResult run_single_process(const Scenario& sc, CouplingMode mode, co
     const double t_next = static_cast<double>(k + 1) * sc.step_s;
     for (std::size_t i = 0; i < sats.size(); ++i) {
       auto& m = *sats[i];
-      // The scenario's failures of step k, in file order (as the supervisor puts them into the grants).
-      for (const FailureSpec& f : sc.failures)
-        if (f.satellite == sc.satellites[i].id && failure_step(sc, f) == k)
-          m.apply_failure(f.wheel, f.mode, f.magnitude_Nm);
+      m.apply_scheduled_failures(sc, k);
       if (mode == CouplingMode::kLockStep) {
         m.advance(env.sample(m.state(), m.t_s()), t_next);
       } else {

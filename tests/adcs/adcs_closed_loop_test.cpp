@@ -53,11 +53,7 @@ RouteErrors fly(const std::string& path, std::vector<int> failed, const std::str
   SatelliteModel m(sc, sc.satellites[0], sc.environment);
   RouteErrors e;
   for (std::uint64_t k = 0; k < sc.steps(); ++k) {
-    for (const FailureSpec& f : sc.failures) {
-      if (failure_step(sc, f) == k) {
-        EXPECT_EQ(m.apply_failure(f.wheel, f.mode, f.magnitude_Nm), "");
-      }
-    }
+    EXPECT_TRUE(m.apply_scheduled_failures(sc, k).empty());
     m.advance(env.sample(m.state(), m.t_s()), static_cast<double>(k + 1) * sc.step_s);
     const AttitudeTelemetry tm = *m.telemetry();
     e.last_mode = tm.mode;

@@ -50,9 +50,7 @@ double run(const cs::Scenario& sc, const cs::SatelliteSpec& spec, std::uint64_t 
   cs::SatelliteModel m(sc, spec, sc.environment);
   const auto t0 = Clock::now();
   for (std::uint64_t k = 0; k < steps; ++k) {
-    for (const cs::FailureSpec& f : sc.failures)
-      if (f.satellite == spec.id && cs::failure_step(sc, f) == k)
-        m.apply_failure(f.wheel, f.mode, f.magnitude_Nm);
+    m.apply_scheduled_failures(sc, k);
     m.advance(env.sample(m.state(), m.t_s()), static_cast<double>(k + 1) * sc.step_s);
     if (att && m.attitude()) {
       const cs::AttitudeTelemetry tm = *m.telemetry();
