@@ -22,7 +22,7 @@ target_link_libraries(cs_scenario PUBLIC cs_models PRIVATE yaml-cpp::yaml-cpp)
 
 file(GLOB CS_SIM_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
 add_library(cs_sim STATIC ${CS_SIM_SRC})
-target_link_libraries(cs_sim PUBLIC cs_adcs cs_scenario cs_models cs_digest)
+target_link_libraries(cs_sim PUBLIC cs_adcs cs_formation cs_scenario cs_models cs_digest)
 
 file(GLOB CS_PROCESS_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/process/*.cpp)
 add_library(cs_process STATIC ${CS_PROCESS_SRC})
@@ -54,7 +54,7 @@ target_link_libraries(cs_adcs PUBLIC cs_control cs_models cs_scenario)
 file(GLOB CS_FORMATION_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/formation/*.cpp)
 if(CS_FORMATION_SRC)
   add_library(cs_formation STATIC ${CS_FORMATION_SRC})
-  target_link_libraries(cs_formation PUBLIC cs_models cs_math)
+  target_link_libraries(cs_formation PUBLIC cs_adcs cs_scenario cs_models cs_math)
   # CARE of the LQR (MODELS.md §5): SLICOT SB02OD (Debian libslicot-dev, Fortran) over LAPACK and BLAS.
   find_library(CS_SLICOT_LIBRARY NAMES slicot REQUIRED)
   find_package(LAPACK REQUIRED)

@@ -1,5 +1,5 @@
 # One folder per executable. Each links the shared service plumbing (cs_dds) and the models it runs.
-add_executable(satellite satellite/main.cpp satellite/satellite_service.cpp)
+add_executable(satellite satellite/main.cpp satellite/satellite_service.cpp satellite/formation_link.cpp)
 target_link_libraries(satellite PRIVATE cs_dds cs_sim cs_models cs_digest)
 
 add_executable(environment environment/main.cpp environment/environment_service.cpp)
@@ -18,11 +18,12 @@ add_executable(constellation constellation/main.cpp constellation/run_command.cp
                              constellation/recording_commands.cpp constellation/replay_command.cpp
                              constellation/plot_command.cpp constellation/inject_command.cpp constellation/run_finder.cpp
                              constellation/schedule_command.cpp constellation/sweep_command.cpp
-                             constellation/study_command.cpp)
+                             constellation/study_command.cpp constellation/density_study_command.cpp)
 target_link_libraries(constellation PRIVATE cs_dds cs_recording cs_formation nlohmann_json::nlohmann_json)
 target_compile_definitions(constellation PRIVATE CS_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/plot_run.py"
                                                  CS_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/tools/sweep/wheel_failure_sweep.py"
-                                                 CS_ELLIPSOID_PLOT="${PROJECT_SOURCE_DIR}/tools/plot/plot_ellipsoid.py")
+                                                 CS_ELLIPSOID_PLOT="${PROJECT_SOURCE_DIR}/tools/plot/plot_ellipsoid.py"
+                                                 CS_DENSITY_STUDY_SCRIPT="${PROJECT_SOURCE_DIR}/tools/sweep/density_mismatch_study.py")
 
 add_executable(recorder recorder/main.cpp recorder/recorder_service.cpp recorder/run_tap.cpp
                         recorder/recording_sink.cpp)

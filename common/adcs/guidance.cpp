@@ -139,7 +139,28 @@ Guidance::Guidance(const GuidanceSpec& spec, const Quat& q_body_to_lvlh_nadir, c
     case GuidanceMode::kScan:
       plan_scan();
       break;
+    case GuidanceMode::kCommanded:
+      // P = identity (the nadir attitude) at rest until the first command.
+      tracker_.emplace(Quat::Identity(), spec_.max_rate_rad_s, spec_.max_accel_rad_s2, kCommandedSubstep_s);
+      break;
   }
+}
+
+void Guidance::command(double t_s, const Quat& q_body_to_lvlh_target) {
+  if (!tracker_) {
+    throw std::logic_error("Guidance::command: attitude commands need guidance mode 'commanded'");
+  }
+  // The pointing frame's target P = q_target ∘ q̃_n, so that the body reference P ∘ q_n is q_target.
+  tracker_->set_target(t_s, (q_body_to_lvlh_target.normalized() * q_nadir_to_lvlh_.conjugate()).normalized());
+  probe_.reset();
+}
+
+void Guidance::advance_to(double t_s) {
+  if (!tracker_ || !(t_s > tracker_->time_s())) return;
+  // The probe is a later state of the same trajectory (same targets): start from it when it is not beyond
+  // t_s.
+  if (probe_ && probe_->tick() > tracker_->tick() && probe_->time_s() <= t_s) *tracker_ = *probe_;
+  tracker_->advance_to(t_s);
 }
 
 void Guidance::plan_scan() {
@@ -310,6 +331,22 @@ void Guidance::plan_scan() {
 }
 
 RelativeReference Guidance::relative_at(double t_s) const {
+  if (tracker_) {
+    if (!probe_ || probe_->tick() < tracker_->tick() || !probe_->answers(t_s)) {
+      if (!tracker_->answers(t_s)) {
+        throw std::logic_error("Guidance::relative_at: commanded mode cannot answer t = " + fmt(t_s) +
+                               " s, before the tracker substep of the last advance_to (from " +
+                               fmt(tracker_->substep_start_s()) + " s)");
+      }
+      probe_ = tracker_;
+    }
+    const PointingTracker::State s = probe_->at(t_s);
+    RelativeReference r;
+    r.reference_to_lvlh = s.orientation;
+    r.omega_rel_rad_s = s.rate_rad_s;
+    r.eps_rel_rad_s2 = s.accel_rad_s2;
+    return to_body_reference(r, !s.targeted ? "nadir" : s.at_rest ? "hold" : "slew");
+  }
   if (plan_.empty())
     throw std::logic_error("Guidance::relative_at: no plan relative to LVLH in inertial-hold");
   auto it = std::upper_bound(plan_.begin(), plan_.end(), t_s,
@@ -347,14 +384,18 @@ RelativeReference Guidance::relative_at(double t_s) const {
       break;
     }
   }
-  // The plan moves the pointing frame P relative to LVLH (P = LVLH at nadir, segments are E(·) of P); the
-  // body's reference is P ∘ q_n, so a segment's roll turns the nadir attitude about LVLH x whatever the
-  // body axes are (e.g. [WHEELS]' body y along track).
+  return to_body_reference(r, p.name);
+}
+
+RelativeReference Guidance::to_body_reference(RelativeReference r, const std::string& phase) const {
+  // The plan (or the tracker) moves the pointing frame P relative to LVLH (P = LVLH at nadir, segments are
+  // E(·) of P); the body's reference is P ∘ q_n, so a segment's roll turns the nadir attitude about LVLH x
+  // whatever the body axes are (e.g. [WHEELS]' body y along track).
   const Quat qn_inv = q_nadir_to_lvlh_.conjugate();
   r.reference_to_lvlh = (r.reference_to_lvlh * q_nadir_to_lvlh_).normalized();
   r.omega_rel_rad_s = qn_inv * r.omega_rel_rad_s;
   r.eps_rel_rad_s2 = qn_inv * r.eps_rel_rad_s2;
-  r.phase = p.name;
+  r.phase = phase;
   return r;
 }
 

@@ -19,6 +19,16 @@
 //                 whatever the body axes are (roll about along-track LVLH x is about body y when body y →
 //                 LVLH x, as in [WHEELS]); with q_n = identity, q_rel = P. The rate and acceleration of P
 //                 (P axes) are rotated into reference axes: ω_rel = q̃_n ω_P q_n, ε_rel = q̃_n ε_P q_n.
+//   commanded     Λ^p = L(t) ∘ q_rel(t), q_rel = P(t) ∘ q_n as in scan, but P is a PointingTracker
+//                 (adcs/pointing_tracker.h, substep kCommandedSubstep_s, limits max_rate_rad_s /
+//                 max_accel_rad_s2) that turns towards the commanded attitudes: command(t, q) makes P's
+//                 target q ∘ q̃_n, so that the BODY reference reaches q (body → LVLH). P = identity (the nadir
+//                 attitude) until the first command; ω_rel = q̃_n ω_P q_n, ε_rel = q̃_n ε_P q_n (ε_P piecewise
+//                 constant on the substeps). Phases: "nadir" until a command takes effect, then "slew" while
+//                 P moves and "hold" once it is at rest on its target. The tracker is stateful: queries (at,
+//                 relative_at) and commands must not go back before the time given to advance_to (see there);
+//                 answers do not depend on the order or number of queries (docs/adcs.md "Commanded attitude
+//                 (formation members)").
 // ω^p = q̃_rel ω_L q_rel + ω_rel and ε^p = q̃_rel ε_L q_rel − ω_rel × (q̃_rel ω_L q_rel) + ε_rel, where ω_L, ε_L
 // are the LVLH rate and its derivative in LVLH axes. ε_L is the analytic derivative of r × v / r² under
 // two-body motion (ḣ = 0): −2 (r·v)/r⁴ (r × v); the J2 / drag part of ḣ (≈ 1e-9 rad/s² at 600 km, 1e-6 of the
@@ -51,6 +61,7 @@
 #include <string>
 #include <vector>
 
+#include "adcs/pointing_tracker.h"
 #include "math/vector_types.h"
 #include "scenario/scenario.h"
 
@@ -73,7 +84,7 @@ struct GuidanceReference {
   std::string phase;  // "nadir", "hold", "slew", "ramp-in k", "segment k", "ramp-out k"
 };
 
-// The reference relative to LVLH (nadir and scan modes).
+// The reference relative to LVLH (nadir, scan and commanded modes).
 struct RelativeReference {
   Quat reference_to_lvlh = Quat::Identity();  // q_rel
   Vec3 omega_rel_rad_s = Vec3::Zero();        // ω_rel: rate of the reference w.r.t. LVLH, reference axes
@@ -106,6 +117,8 @@ struct GuidancePhase {
 
 class Guidance {
  public:
+  static constexpr double kCommandedSubstep_s = 0.05;  // h of the commanded mode's PointingTracker
+
   // q_body_to_lvlh_nadir: the satellite's fixed `attitude`; orbit0_eci: its orbit at t = 0;
   // q_body_to_eci_0: the attitude inertial-hold keeps (default L(orbit0) ∘ q_body_to_lvlh_nadir).
   // Throws std::invalid_argument for non-positive limits.
@@ -114,23 +127,43 @@ class Guidance {
 
   // The reference at simulated time t_s for the satellite's orbit state at that time.
   GuidanceReference at(double t_s, const StateVector& orbit_eci) const;
-  // The planned reference relative to LVLH (nadir and scan; throws std::logic_error in inertial-hold).
+  // The planned reference relative to LVLH (nadir, scan and commanded; throws std::logic_error in
+  // inertial-hold).
+  // Commanded mode: both are const but advance a private copy of the tracker (mutable; not thread-safe): any
+  // t_s not before the substep holding the time of the last advance_to is answered, cheaply at
+  // nondecreasing times, and the answer is the same whatever queries came before. An earlier t_s throws
+  // std::logic_error.
   RelativeReference relative_at(double t_s) const;
 
+  // Commanded mode: the body reference turns towards q_body_to_lvlh_target (body → LVLH) from t_s on — P's
+  // target becomes q_body_to_lvlh_target ∘ q̃_n, effective at the first tracker substep starting at or after
+  // t_s (it replaces any command still pending at or after that substep). Throws std::logic_error in the
+  // other modes, or when t_s is before the substep holding the time of the last advance_to.
+  void command(double t_s, const Quat& q_body_to_lvlh_target);
+  // Commanded mode: a promise that no later query or command is for a time before t_s; the tracker's
+  // committed state moves there (earlier t_s than before: nothing happens). A no-op in the other modes.
+  void advance_to(double t_s);
+
   const GuidanceSpec& spec() const { return spec_; }
-  const std::vector<GuidancePhase>& plan() const { return plan_; }  // empty in inertial-hold
+  const std::vector<GuidancePhase>& plan() const { return plan_; }  // empty in inertial-hold, commanded
   // Where the plan could not do what the spec asks (no time to return to nadir, late join, skipped segment,
   // a segment's own rate or acceleration beyond the limits). Empty when the plan is exact.
   const std::vector<std::string>& plan_warnings() const { return warnings_; }
 
  private:
   void plan_scan();
+  // P (pointing frame → LVLH, P axes) → the body reference P ∘ q_n (reference axes), with its phase name.
+  RelativeReference to_body_reference(RelativeReference r, const std::string& phase) const;
 
   GuidanceSpec spec_;
   Quat q_nadir_to_lvlh_;
   Quat q_hold_to_eci_;
   std::vector<GuidancePhase> plan_;
   std::vector<std::string> warnings_;
+  // Commanded mode: the committed tracker (at the time of the last advance_to) and a copy of it advanced to
+  // the latest query (reset by a command).
+  std::optional<PointingTracker> tracker_;
+  mutable std::optional<PointingTracker> probe_;
 };
 
 }  // namespace cs

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "math/frames.h"
 #include "models/aero_plates.h"
@@ -129,6 +130,26 @@ std::string SatelliteAttitude::apply_failure(int wheel_1based, WheelFailureMode 
   return err;
 }
 
+void SatelliteAttitude::command_attitude(double t_s, const Quat& q_body_to_lvlh_target) {
+  if (!guidance_) {
+    throw std::logic_error("SatelliteAttitude::command_attitude: '" + spec_.id +
+                           "' has no ADCS to follow attitude commands");
+  }
+  if (guidance_->spec().mode != GuidanceMode::kCommanded) {
+    throw std::logic_error("SatelliteAttitude::command_attitude: '" + spec_.id +
+                           "' needs adcs.guidance mode 'commanded' to follow attitude commands");
+  }
+  const double now = prop_->t_s();
+  if (t_s < now - 1e-9 * std::max(1.0, std::abs(now))) {
+    throw std::invalid_argument("SatelliteAttitude::command_attitude: t = " + std::to_string(t_s) +
+                                " s is before the current time " + std::to_string(now) + " s");
+  }
+  // Nothing queries the guidance before the current time any more (telemetry is of now, control periods
+  // come later).
+  guidance_->advance_to(now);
+  guidance_->command(t_s, q_body_to_lvlh_target);
+}
+
 void SatelliteAttitude::run_events(double t, const StateVector& orbit, const EnvironmentSampleData& sample) {
   if (!adcs_) return;
   const AttitudeState& s = prop_->state();
@@ -149,6 +170,8 @@ void SatelliteAttitude::run_events(double t, const StateVector& orbit, const Env
     ++next_m_;
   }
   if (due(next_u_, control_period_s_, t)) {
+    // Queries from now on are at t or later (commanded guidance: its tracker moves on to t).
+    guidance_->advance_to(t);
     // The plan is known ahead: the feed-forward acceleration is the reference's mean over the coming period,
     // (ω^p(t + T_u) − ω^p(t)) / T_u, so that the held command reproduces the reference rate at the next
     // sample even when a slew starts or stops between two samples (a plain ε^p(t) would lag by up to T_u).

@@ -61,6 +61,12 @@ class SatelliteAttitude {
   // a failed wheel themselves. "" when applied, else why not.
   std::string apply_failure(int wheel_1based, WheelFailureMode mode, double magnitude);
 
+  // Guidance mode commanded (a formation member's plate attitude): the reference turns towards
+  // q_body_to_lvlh_target (body → LVLH) from t_s on, within the guidance's max_rate / max_accel
+  // (Guidance::command). t_s must not be before the current time t_s() (std::invalid_argument); throws
+  // std::logic_error without an ADCS or when the guidance mode is not commanded.
+  void command_attitude(double t_s, const Quat& q_body_to_lvlh_target);
+
   double t_s() const { return prop_->t_s(); }
   Quat q_body_to_eci() const { return prop_->state().q_body_to_eci; }
   Vec3 omega_body_rad_s() const { return prop_->state().omega_body_rad_s; }

@@ -15,6 +15,7 @@ inline constexpr const char* kAttitudeCommandTopic = "cs/attitude_command";
 inline constexpr const char* kFailureRequestTopic = "cs/failure_request";
 inline constexpr const char* kFailureDecisionTopic = "cs/failure_decision";
 inline constexpr const char* kAdcsTelemetryTopic = "cs/adcs_telemetry";
+inline constexpr const char* kFormationTelemetryTopic = "cs/formation_telemetry";
 
 // Every entity of a run lives in the run's partition, so that two runs on one domain never mix.
 inline std::string run_partition(const std::string& run_id) { return "cs." + run_id; }

@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "formation/reference_plate_allocation.h"
+
 namespace cs {
 
 FormationController::FormationController(const FormationControllerConfig& cfg)
@@ -15,7 +17,10 @@ FormationCommand FormationController::command(double t_s, const RelativeState& d
   c.desired = hcw_state(cfg_.target, cfg_.omega_rad_s, t_s);
   c.deviation << deputy_lvlh.r_lvlh_m - c.desired.r_lvlh_m, deputy_lvlh.v_lvlh_m_s - c.desired.v_lvlh_m_s;
   c.u_commanded_m_s2 = -lqr_.K * c.deviation;
-  c.plates = allocate_plate_attitudes(c.u_commanded_m_s2 / cfg_.k_m_s2, cfg_.epsilon, cfg_.eta);
+  const Vec3 u_tilde = c.u_commanded_m_s2 / cfg_.k_m_s2;
+  c.plates = cfg_.chief_reference ? allocate_deputy_plate(u_tilde, cfg_.chief_theta_rad, cfg_.chief_phi_rad,
+                                                          cfg_.epsilon, cfg_.eta)
+                                  : allocate_plate_attitudes(u_tilde, cfg_.epsilon, cfg_.eta);
   c.u_realised_m_s2 = cfg_.k_m_s2 * c.plates.realised_u_tilde;
   return c;
 }

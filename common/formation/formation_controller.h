@@ -2,7 +2,8 @@
 // constants c̃ (eq. 2), deviation e = x − x_d in the chief's LVLH frame, u = −K e (LQR, eq. 13–15),
 // ũ = u / k with the controller's own k = ρ̂ V² S / m (its assumed density, distinct from the environment's
 // truth), and the plate attitudes that realise ũ (system 16, eq. 17). Plain C++: the satellite process feeds
-// it the relative state and publishes the attitude commands.
+// it the relative state and publishes the attitude commands. With chief_reference the chief's plate is
+// fixed and only the deputy's is chosen (several deputies, docs/formation.md).
 #pragma once
 #include <Eigen/Dense>
 
@@ -18,6 +19,10 @@ struct FormationControllerConfig {
   double r_x = 4.5e13, r_yz = 4e14;  // LQR weights R = diag(r_x, r_yz, r_yz), Q = I
   HcwConstants target{};             // c̃1..c̃6 (m) of the desired free motion
   double epsilon = 0.1, eta = 0.1;   // the plates' reflection parameters
+  // Several deputies: the chief holds this plate (θ, φ) and the deputy's plate alone realises Δf against it
+  // (reference_plate_allocation.h); false = the pair's allocation chooses both plates.
+  bool chief_reference = false;
+  double chief_theta_rad = 0, chief_phi_rad = 0;
 };
 
 struct FormationCommand {

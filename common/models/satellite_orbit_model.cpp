@@ -72,12 +72,21 @@ void SatelliteOrbitModel::advance_continuous(const EnvironmentModels& env, doubl
 
 Vec3 SatelliteOrbitModel::acceleration(const Vec3& r, const Vec3& v, double density_kg_m3) const {
   Vec3 a = gravity_accel_eci(env_.gravity, r);
-  if (density_kg_m3 > 0 && (!sc_.aero.plates.empty() || sc_.aero.body_area_m2 > 0)) {
-    const Vec3 v_rel = env_.atmosphere.corotating ? Vec3(v - Vec3(0, 0, env_.earth.rate_rad_s).cross(r)) : v;
-    const Mat3 body_to_eci = eci_to_lvlh(r, v).transpose() * sc_.q_body_to_lvlh.toRotationMatrix();
-    a += aero_accel_eci(sc_.aero, sc_.mass_kg, density_kg_m3, v_rel, body_to_eci);
-  }
+  if (density_kg_m3 > 0) a += aero_acceleration(r, v, density_kg_m3, sc_.q_body_to_lvlh);
   return a;
+}
+
+Vec3 SatelliteOrbitModel::aero_acceleration_eci(double density_kg_m3, const Quat& q_body_to_lvlh) const {
+  const StateVector s = prop_->state();
+  return aero_acceleration(s.r_m, s.v_m_s, density_kg_m3, q_body_to_lvlh.normalized());
+}
+
+Vec3 SatelliteOrbitModel::aero_acceleration(const Vec3& r, const Vec3& v, double density_kg_m3,
+                                            const Quat& q_body_to_lvlh) const {
+  if (!(density_kg_m3 > 0) || (sc_.aero.plates.empty() && !(sc_.aero.body_area_m2 > 0))) return Vec3::Zero();
+  const Vec3 v_rel = env_.atmosphere.corotating ? Vec3(v - Vec3(0, 0, env_.earth.rate_rad_s).cross(r)) : v;
+  const Mat3 body_to_eci = eci_to_lvlh(r, v).transpose() * q_body_to_lvlh.toRotationMatrix();
+  return aero_accel_eci(sc_.aero, sc_.mass_kg, density_kg_m3, v_rel, body_to_eci);
 }
 
 Quat SatelliteOrbitModel::q_body_to_eci() const {

@@ -41,8 +41,13 @@ class SatelliteOrbitModel {
 
   // Total acceleration at (t, R, Ṙ) for a given density (used by the integrator and by tests).
   Vec3 acceleration(const Vec3& r, const Vec3& v, double density_kg_m3) const;
+  // The aerodynamic part alone at the current state, for a given density and attitude in LVLH.
+  Vec3 aero_acceleration_eci(double density_kg_m3, const Quat& q_body_to_lvlh) const;
 
  private:
+  Vec3 aero_acceleration(const Vec3& r, const Vec3& v, double density_kg_m3,
+                         const Quat& q_body_to_lvlh) const;
+
   SpacecraftConfig sc_;
   EnvironmentConfig env_;
   // Inputs held over the current step.

@@ -19,6 +19,7 @@
 #include "math/frames.h"
 #include "math/time_scales.h"
 #include "models/hcw.h"
+#include "scenario/formation_loader.h"
 #include "scenario/yaml_schema.h"
 
 namespace cs {
@@ -114,7 +115,7 @@ const std::vector<std::string> kAdcsKeys = {"period_s",     "magnetic_period_s",
                                             "attitude_law", "friction_observer", "unloading",
                                             "guidance",     "failure_detection"};
 const std::vector<std::string> kWheelLayoutNames = {"ge-pyramid", "nasa-3-plus-1", "custom"};
-const std::vector<std::string> kGuidanceModeNames = {"nadir", "inertial-hold", "scan"};
+const std::vector<std::string> kGuidanceModeNames = {"nadir", "inertial-hold", "scan", "commanded"};
 const std::vector<std::string> kFailureModeNames = {"off", "stuck", "friction", "torque-limit", "recover"};
 const WheelFailureMode kFailureModes[] = {
     WheelFailureMode::kOff, WheelFailureMode::kStuck, WheelFailureMode::kFrictionIncrease,
@@ -157,7 +158,7 @@ class Loader {
  private:
   void read_root(const Value& root) {
     const Map m = root.map({"name", "epoch", "step_s", "duration_s", "constants", "environment", "integrator",
-                            "run", "recording", "failures", "satellites"});
+                            "run", "recording", "failures", "satellites", "formation"});
     sc_.source_path = file_;
     sc_.name = m.require("name").string();
 
@@ -183,6 +184,7 @@ class Loader {
 
     read_satellites(m.require("satellites"));
     if (const auto v = m.get("failures")) read_failures(*v);
+    if (const auto v = m.get("formation")) sc_.formation = read_formation(*v, sc_);
   }
 
   void read_constants(const Value& v) {

@@ -25,6 +25,23 @@ SatelliteModel::SatelliteModel(const Scenario& sc, const SatelliteSpec& spec, co
   if (spec.inertia_kg_m2)
     attitude_ =
         std::make_unique<SatelliteAttitude>(spec, env.gravity.mu_m3_s2, sc.run.seed, 0.0, orbit_.state());
+  if (sc.formation && sc.formation->realisation == AttitudeRealisation::kFollow && !attitude_) {
+    const FormationSpec& f = *sc.formation;
+    bool member = f.chief == spec.id;
+    for (const auto& d : f.deputies) member = member || d.id == spec.id;
+    if (member)
+      follow_ = std::make_unique<PointingTracker>(spec.q_body_to_lvlh, f.max_rate_rad_s, f.max_accel_rad_s2);
+  }
+}
+
+void SatelliteModel::command_attitude(double t_s, const Quat& q_body_to_lvlh) {
+  if (follow_) {
+    follow_->set_target(t_s, q_body_to_lvlh);
+  } else if (attitude_) {
+    attitude_->command_attitude(t_s, q_body_to_lvlh);
+  } else {
+    throw std::logic_error("SatelliteModel: satellite '" + id_ + "' is not a formation member");
+  }
 }
 
 std::string SatelliteModel::apply_failure(int wheel_1based, WheelFailureMode mode, double magnitude) {
@@ -45,6 +62,11 @@ std::vector<std::string> SatelliteModel::apply_scheduled_failures(const Scenario
 void SatelliteModel::advance(const EnvironmentSampleData& sample_at_tk, double t_next_s) {
   if (!attitude_) {
     orbit_.advance(sample_at_tk, t_next_s);
+    if (follow_) {
+      // The attitude of t_{k+1} is published with the state of k+1 and held over the next step.
+      follow_->advance_to(t_next_s);
+      orbit_.hold_attitude_in_lvlh(follow_->orientation());
+    }
     return;
   }
   const StateVector orbit_k = orbit_.state();
@@ -63,7 +85,19 @@ Quat SatelliteModel::q_body_to_eci() const {
 }
 
 Vec3 SatelliteModel::omega_body_rad_s() const {
-  return attitude_ ? attitude_->omega_body_rad_s() : orbit_.omega_body_rad_s();
+  if (attitude_) return attitude_->omega_body_rad_s();
+  // Followed attitude: the tracker's rate relative to LVLH (body axes) plus LVLH's own.
+  return follow_ ? Vec3(orbit_.omega_body_rad_s() + follow_->rate()) : orbit_.omega_body_rad_s();
+}
+
+Quat SatelliteModel::q_body_to_lvlh() const {
+  if (!attitude_) return orbit_.spacecraft().q_body_to_lvlh;
+  const StateVector s = orbit_.state();
+  return (Quat(eci_to_lvlh(s.r_m, s.v_m_s)) * attitude_->q_body_to_eci()).normalized();
+}
+
+Vec3 SatelliteModel::aero_acceleration_eci(double density_kg_m3) const {
+  return orbit_.aero_acceleration_eci(density_kg_m3, q_body_to_lvlh());
 }
 
 std::optional<AttitudeTelemetry> SatelliteModel::telemetry() const {

@@ -3,12 +3,16 @@
 // attitude, wheels, sensors and ADCS (SatelliteAttitude). One step: the failures of step k are applied, the
 // orbit is integrated with the attitude of t_k held in LVLH (drag), then the attitude with the orbit's states
 // at both ends (ARCHITECTURE.md "Time", "Coupling"; adcs/satellite_attitude.h).
+// A formation member turns to the attitudes commanded by the chief: with realisation `adcs` through its own
+// ADCS (guidance mode commanded), with `follow` along a PointingTracker within the formation's limits (no
+// attitude dynamics: the tracker's attitude at t_k is held in LVLH over [t_k, t_{k+1}] for the drag).
 #pragma once
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "adcs/pointing_tracker.h"
 #include "adcs/satellite_attitude.h"
 #include "models/satellite_orbit_model.h"
 #include "scenario/scenario.h"
@@ -24,6 +28,8 @@ class SatelliteModel {
   // The scenario's failures of this satellite whose effective step is k, in file order (as the supervisor
   // puts them into the grants); returns the reasons of those not applied.
   std::vector<std::string> apply_scheduled_failures(const Scenario& sc, std::uint64_t k);
+  // The attitude a formation member is to turn to from t_s on (std::logic_error if it cannot be commanded).
+  void command_attitude(double t_s, const Quat& q_body_to_lvlh);
   void advance(const EnvironmentSampleData& sample_at_tk, double t_next_s);
   void advance_continuous(const EnvironmentModels& env, double t_next_s);  // orbit-only reference mode
 
@@ -31,6 +37,9 @@ class SatelliteModel {
   StateVector state() const { return orbit_.state(); }
   Quat q_body_to_eci() const;
   Vec3 omega_body_rad_s() const;
+  Quat q_body_to_lvlh() const;
+  // Aerodynamic acceleration (ECI) at the current state and attitude for a density.
+  Vec3 aero_acceleration_eci(double density_kg_m3) const;
   long rhs_evaluations() const { return orbit_.rhs_evaluations(); }
   const SatelliteAttitude* attitude() const { return attitude_.get(); }
   std::optional<AttitudeTelemetry> telemetry() const;
@@ -39,6 +48,7 @@ class SatelliteModel {
   std::string id_;
   SatelliteOrbitModel orbit_;
   std::unique_ptr<SatelliteAttitude> attitude_;
+  std::unique_ptr<PointingTracker> follow_;  // formation member with realisation follow
 };
 
 }  // namespace cs

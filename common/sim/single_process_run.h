@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 
+#include "formation/formation_commander.h"
 #include "math/vector_types.h"
 #include "scenario/scenario.h"
 
@@ -27,7 +28,13 @@ struct SingleProcessResult {
 using StateObserver =
     std::function<void(std::uint64_t step, const std::string& sat_id, const StateVector& s)>;
 
+// The chief's controller at a controller step: the reports of every deputy and the truth differential
+// aerodynamic acceleration (deputy − chief, chief's LVLH) of each at t_k — what FormationTelemetry carries.
+using FormationObserver = std::function<void(std::uint64_t step, const FormationStepOutput& out,
+                                             const std::vector<Vec3>& delta_f_true_lvlh)>;
+
 SingleProcessResult run_single_process(const Scenario& sc, CouplingMode mode,
-                                       const StateObserver& observe = {});
+                                       const StateObserver& observe = {},
+                                       const FormationObserver& on_formation = {});
 
 }  // namespace cs

@@ -69,4 +69,28 @@ void add_study_command(CLI::App& app, StudyCommandOptions& o);
 int study_command(const StudyCommandOptions& o);
 int sweep_command(const SweepCommandOptions& o);
 
+// `study density` ([AERO] 3.3, Fig. 21; density_study_command.cpp): runs
+// tools/sweep/density_mismatch_study.py.
+struct DensityStudyCommandOptions {
+  std::string scenario;
+  std::string out_dir;
+  std::string densities;  // empty: the script's default list
+  int jobs = 2;
+  std::optional<double> duration_s;
+  int domain_base = 120;
+  std::optional<double> reference_kg_m3;  // absent: 1e-11
+  std::string linear_scenario;            // the J0 case; empty: J0 at the reference density
+  std::optional<double> orbit_period_s;
+  std::optional<double> timeout_s;
+  std::optional<double> stall_timeout_s;
+  bool delete_recordings = false;
+  bool analyse_only = false;
+  CLI::App* command = nullptr;  // set by add_density_study_command
+};
+
+// Adds `density` to the `study` subcommand: call after add_study_command.
+void add_density_study_command(CLI::App& app, DensityStudyCommandOptions& o);
+bool density_study_requested(const DensityStudyCommandOptions& o);
+int density_study_command(const DensityStudyCommandOptions& o);
+
 }  // namespace cs

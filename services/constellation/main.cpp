@@ -1,6 +1,6 @@
 // constellation: the user's command line — run a scenario as a set of processes, validate a scenario, inject
-// a wheel failure into a running run, sweep wheel failures, study the LQR weights, read recordings (info,
-// export, digest, replay, plot, schedule).
+// a wheel failure into a running run, sweep wheel failures, study the LQR weights and the assumed density,
+// read recordings (info, export, digest, replay, plot, schedule).
 #include <iostream>
 
 #include "commands.h"
@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   cs::add_sweep_command(app, sweep);
   cs::StudyCommandOptions study;
   cs::add_study_command(app, study);
+  cs::DensityStudyCommandOptions density_study;
+  cs::add_density_study_command(app, density_study);
   cs::RecordingCommandOptions rec;
   cs::add_recording_commands(app, rec);
   CLI11_PARSE(app, argc, argv);
@@ -30,6 +32,7 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("validate")) return cs::validate_command(validate_scenario);
   if (app.got_subcommand("inject")) return cs::inject_command(inject);
   if (app.got_subcommand("sweep")) return cs::sweep_command(sweep);
+  if (cs::density_study_requested(density_study)) return cs::density_study_command(density_study);
   if (app.got_subcommand("study")) return cs::study_command(study);
   return 2;
 }

@@ -2,7 +2,9 @@
 #include "recorder_service.h"
 
 #include <unistd.h>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -63,6 +65,14 @@ class RecorderService {
     for (const auto& s : sc.satellites) so.satellites.push_back(s.id);
     so.state_topic = dds::kSatelliteStateTopic;
     so.notify_every_steps = dds::kRecorderLeadSteps / 4;
+    if (sc.formation) {
+      // formation_period_steps (formation/formation_commander.h), without linking the controller here.
+      const auto n = static_cast<std::uint64_t>(
+          std::max(1LL, std::llround(sc.formation->controller_period_s / sc.step_s)));
+      for (const char* t :
+           {dds::kRelativeStateTopic, dds::kAttitudeCommandTopic, dds::kFormationTelemetryTopic})
+        so.stride_steps[t] = n;
+    }
     sink_ = std::make_unique<RecordingSink>(so);
     sink_->add_metadata("run", run_metadata());
     sink_->add_metadata("scenario", {{"file_name", sc.source_path}, {"yaml", read_file(o.scenario_path)}});

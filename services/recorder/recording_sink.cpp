@@ -72,7 +72,13 @@ void RecordingSink::track(const Channel& c, const std::string& instance, std::ui
   } else {
     last = &last_stream_step_.emplace(c.topic + " [" + instance + "]", -1).first->second;
   }
-  if (static_cast<std::int64_t>(step) != *last + 1 && error_.empty()) {
+  std::int64_t stride = 1;
+  if (const auto it = o_.stride_steps.find(c.topic); it != o_.stride_steps.end() && !c.is_state) {
+    stride = static_cast<std::int64_t>(it->second);
+    stream_stride_[c.topic + " [" + instance + "]"] = stride;
+  }
+  const std::int64_t expected = *last < 0 ? 0 : *last + stride;
+  if (static_cast<std::int64_t>(step) != expected && error_.empty()) {
     error_ = "recording gap: " + c.topic + " [" + instance + "] went from step " + std::to_string(*last) +
              " to " + std::to_string(step);
   }
@@ -111,7 +117,11 @@ bool RecordingSink::add_sample(int channel, const std::vector<std::uint8_t>& byt
 std::int64_t RecordingSink::held_locked() const {
   std::int64_t lo = INT64_MAX;
   for (const auto& [s, k] : last_state_step_) lo = std::min(lo, k);
-  for (const auto& [s, k] : last_stream_step_) lo = std::min(lo, k + 1);
+  for (const auto& [s, k] : last_stream_step_) {
+    // A stream sample of step k holds its steps up to k + stride − 1 (1 for per-step topics).
+    const auto st = stream_stride_.find(s);
+    lo = std::min(lo, k + (st == stream_stride_.end() ? 1 : st->second));
+  }
   return lo == INT64_MAX ? -1 : lo;
 }
 

@@ -29,6 +29,9 @@ struct RecordingSinkOptions {
   std::vector<std::string> satellites;    // whose state steps are tracked
   std::string state_topic;                // the topic of satellite states
   std::uint64_t notify_every_steps = 50;  // add_sample says so each time the held step advanced this much
+  // Stepped topics published every N steps, not every step (the formation's, at its controller period):
+  // their gap check expects steps 0, N, 2N, ...
+  std::map<std::string, std::uint64_t> stride_steps;
 };
 
 class RecordingSink {
@@ -80,6 +83,7 @@ class RecordingSink {
   std::vector<Channel> channels_;
   std::map<std::string, std::int64_t> last_state_step_;   // satellite -> last state step (-1 none)
   std::map<std::string, std::int64_t> last_stream_step_;  // "topic [key]" -> last step of other streams
+  std::map<std::string, std::int64_t> stream_stride_;     // strided streams (stride_steps) by stream key
   std::uint64_t latest_time_ns_ = 0;
   std::int64_t notified_step_ = -1;
   std::chrono::steady_clock::time_point chunk_started_;

@@ -22,6 +22,7 @@
 #include "dds/service_node.h"
 #include "dds/topic_names.h"
 #include "digest/state_digest.h"
+#include "formation_link.h"
 #include "process/shutdown_signal.h"
 #include "scenario/scenario_loader.h"
 #include "sim/satellite_model.h"
@@ -71,6 +72,7 @@ class SatelliteService : public fdds::DataReaderListener {
     sample_reader_ =
         d.reader(d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
                  dds::stream_reader_qos(1), dds::satellite_partition(o.run_id, o.sat_id), this);
+    formation_ = std::make_unique<FormationLink>(sc, spec_, d, this);
     model_reader_ = d.reader(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
                              dds::latched_reader_qos(false, 1));
     waitset_.attach_condition(node_.wake());
@@ -86,6 +88,12 @@ class SatelliteService : public fdds::DataReaderListener {
     writer_cond_ = &state_writer_->get_statuscondition();
     writer_cond_->set_enabled_statuses(fdds::StatusMask::publication_matched());
     waitset_.attach_condition(*writer_cond_);
+    if (fdds::StatusCondition* c = formation_->data_condition()) waitset_.attach_condition(*c);
+    for (fdds::DataWriter* w : formation_->writers()) {
+      fdds::StatusCondition& c = w->get_statuscondition();
+      c.set_enabled_statuses(fdds::StatusMask::publication_matched());
+      waitset_.attach_condition(c);
+    }
   }
 
   void wake() { node_.trigger_wake(); }
@@ -97,9 +105,14 @@ class SatelliteService : public fdds::DataReaderListener {
     node_.trigger_wake();
   }
 
-  void on_data_available(fdds::DataReader*) override {
+  // Each listener takes from its own reader only (formation_link.h, drain).
+  void on_data_available(fdds::DataReader* reader) override {
     std::lock_guard<std::mutex> lock(step_mutex_);
-    drain_samples();
+    if (reader == sample_reader_) {
+      drain_samples();
+    } else if (formation_) {
+      formation_->drain(reader);
+    }
     if (stepping_) advance_while_possible();
   }
 
@@ -143,6 +156,7 @@ class SatelliteService : public fdds::DataReaderListener {
       }
     }
     drain_model();
+    formation_->drain_polled();
     if (stepping_) advance_while_possible();
     return true;
   }
@@ -184,13 +198,17 @@ class SatelliteService : public fdds::DataReaderListener {
       // The states are read by the environment and, when recording, by the recorder: the writer must see
       // both. With the recorder alone matched, state 0 could go out before the environment's reader is
       // matched on this side — lost to it (volatile) and the run stalls at step 0.
-      const int state_readers = 1 + (sc_.recording.enabled ? 1 : 0);
+      // A formation chief's state is read by its deputies too, and the formation's own writers and readers
+      // must be matched the same way (formation_link.h).
+      const int recorders = sc_.recording.enabled ? 1 : 0;
+      const int state_readers = 1 + recorders + formation_->extra_state_readers();
       if (have_model_ && pm.current_count >= state_readers && sm.current_count >= 1 &&
-          rcm.current_count >= 1) {
+          rcm.current_count >= 1 && formation_->matched(recorders)) {
         model_ = std::make_unique<SatelliteModel>(sc_, spec_, env_);
         // Matching is done: from now on only data and grants wake the loop.
         waitset_.detach_condition(*writer_cond_);
         waitset_.detach_condition(*model_cond_);
+        for (fdds::DataWriter* w : formation_->writers()) waitset_.detach_condition(w->get_statuscondition());
         rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
         return 0;
       }
@@ -328,6 +346,8 @@ class SatelliteService : public fdds::DataReaderListener {
       auto it = samples_.find(k_);
       if (it == samples_.end() || !node_.grants().granted(k_)) break;
       const EnvironmentSampleData sample = dds::from_msg(it->second);
+      // A formation member's controller step also needs the relative states / its attitude command of k.
+      if (!formation_->step_ready(k_, *model_, sample)) break;
       samples_.erase(it);
       const double t_next = static_cast<double>(k_ + 1) * sc_.step_s;
       apply_failures_of_step();
@@ -389,6 +409,7 @@ class SatelliteService : public fdds::DataReaderListener {
   fdds::DataWriter* state_writer_ = nullptr;
   fdds::DataReader* sample_reader_ = nullptr;
   fdds::DataReader* model_reader_ = nullptr;
+  std::unique_ptr<FormationLink> formation_;
   fdds::WaitSet waitset_;
   fdds::StatusCondition* rc_cond_ = nullptr;
   fdds::StatusCondition* model_cond_ = nullptr;

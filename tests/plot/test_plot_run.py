@@ -3,6 +3,7 @@ data dir (a Kepler + J2-secular chief/deputy formation a few hundred metres apar
 field, cylindrical eclipse, ADCS telemetry with a mode change) laid out as `constellation plot` exports it."""
 
 import csv
+import html
 import importlib.util
 import json
 import math
@@ -98,7 +99,7 @@ def vec_header(name, n, unit=None):
     return ["%s[%d]%s" % (name, j, " (%s)" % unit if unit else "") for j in range(n)]
 
 
-def make_data_dir(path, step_s=10.0, orbits=2.0, with_adcs=True, with_relative=True):
+def make_data_dir(path, step_s=10.0, orbits=2.0, with_adcs=True, with_relative=True, legacy_command=False):
     os.makedirs(path, exist_ok=True)
     a = RE + 400e3
     period = 2 * math.pi * math.sqrt(a ** 3 / MU)
@@ -195,12 +196,18 @@ def make_data_dir(path, step_s=10.0, orbits=2.0, with_adcs=True, with_relative=T
         counts["cs/adcs_telemetry"] = len(rows)
 
     if with_adcs:   # the formation controller's commands travel with the attitude subsystem
-        rows = [[log0 + k * 1000 + 4, "deputy", "chief", k, t[k], 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0,
-                 2e-6 * math.sin(t[k] / 900), 0.0, -1e-6 * math.cos(t[k] / 900)] for k in range(steps)]
+        if legacy_command:   # older recordings: the control acceleration instead of the plate angles
+            tail = [[2e-6 * math.sin(tk / 900), 0.0, -1e-6 * math.cos(tk / 900)] for tk in t]
+            tail_header = vec_header("u_commanded_m_s2", 3, "m/s^2")
+        else:
+            tail = [[0.8 + 0.3 * math.sin(tk / 900), math.atan2(math.sin(tk / 400), math.cos(tk / 400))]
+                    for tk in t]
+            tail_header = ["theta_rad (rad)", "phi_rad (rad)"]
+        rows = [[log0 + k * 1000 + 4, "deputy", "chief", k, t[k], 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, *tail[k]]
+                for k in range(steps)]
         write_csv(os.path.join(path, "cs_attitude_command.csv"),
                   ["log_time_ns", "target_sat_id", "source_sat_id", "step", "t_s (s)"] +
-                  vec_header("plate_normal_lvlh", 3) + vec_header("q_body_to_lvlh", 4) +
-                  vec_header("u_commanded_m_s2", 3, "m/s^2"), rows)
+                  vec_header("plate_normal_lvlh", 3) + vec_header("q_body_to_lvlh", 4) + tail_header, rows)
         counts["cs/attitude_command"] = len(rows)
 
     write_csv(os.path.join(path, "cs_process_status.csv"),
@@ -227,6 +234,65 @@ def make_data_dir(path, step_s=10.0, orbits=2.0, with_adcs=True, with_relative=T
     return path
 
 
+# A converging formation: deputy j's deviation norm decays as |e_r| = E0 exp(−t/τ) (plus an optional Gaussian bump
+# that breaks the criterion once more after the first crossing), |e_v| = ratio · 1e-3 |e_r| / 1 m; the controller
+# saturates for t < t_sat.
+FORMATION_E0_M = 100.0
+
+
+def formation_deputy(name, tau_s, ratio=0.5, t_sat_s=260.0, bump=None):
+    return {"name": name, "tau": tau_s, "ratio": ratio, "t_sat": t_sat_s, "bump": bump}
+
+
+def formation_norms(dep, t):
+    er = FORMATION_E0_M * np.exp(-t / dep["tau"])
+    if dep["bump"] is not None:
+        t_b, amp, width = dep["bump"]
+        er = er + amp * np.exp(-0.5 * ((t - t_b) / width) ** 2)
+    return er, dep["ratio"] * 1e-3 * er
+
+
+def write_formation_table(path, deputies, chief="chief", step_s=10.0, orbits=2.0):
+    """cs_formation_telemetry.csv, one row per 10-s controller step per deputy, as the chief's controller
+    publishes it (idl/FormationTelemetry.idl); returns the sample times."""
+    period = 2 * math.pi * math.sqrt((RE + 400e3) ** 3 / MU)
+    steps = int(orbits * period / step_s) + 1
+    t = np.arange(steps) * step_s
+    n = 2 * math.pi / period
+    rows = []
+    for j, dep in enumerate(deputies):
+        er, ev = formation_norms(dep, t)
+        w = t / (700.0 + 100 * j)
+        e_r = er[:, None] * np.stack([0.8 * np.cos(w), np.full_like(w, 0.6), 0.8 * np.sin(w)], axis=1)
+        e_v = ev[:, None] * np.stack([-0.8 * np.sin(w), np.full_like(w, 0.6), 0.8 * np.cos(w)], axis=1)
+        amp = 100.0 * (j + 1)
+        r_d = np.stack([2 * amp * np.cos(n * t), 0.1 * amp * np.sin(n * t), amp * np.sin(n * t)], axis=1)
+        v_d = np.stack([-2 * amp * n * np.sin(n * t), 0.1 * amp * n * np.cos(n * t), amp * n * np.cos(n * t)],
+                       axis=1)
+        u = -2e-8 * e_r - 2e-5 * e_v
+        sat = t < dep["t_sat"]
+        u_alloc = np.where(sat[:, None], np.clip(u, -5e-7, 5e-7), u)
+        df = u_alloc + 2e-8 * np.sin(t / 300.0)[:, None]
+        th_d = np.radians(45.0 + 30.0 * np.sin(t / 700.0))
+        ph_d = np.arctan2(np.sin(t / 500.0 + j), np.cos(t / 500.0 + j))
+        th_c = np.radians(60.0 + 10.0 * np.cos(t / 900.0))
+        ph_c = np.arctan2(-np.sin(t / 500.0 + j), -np.cos(t / 500.0 + j))
+        for k in range(steps):
+            rows.append([1_700_000_000_000_000_000 + k * 1000 + 5 + j, chief, dep["name"], k, t[k],
+                         *(r_d[k] + e_r[k]), *(v_d[k] + e_v[k]), *r_d[k], *v_d[k], *e_r[k], *e_v[k], *u[k],
+                         *u_alloc[k], *df[k], th_d[k], ph_d[k], th_c[k], ph_c[k], int(sat[k])])
+    rows.sort(key=lambda x: (x[3], x[2]))
+    write_csv(os.path.join(path, "cs_formation_telemetry.csv"),
+              ["log_time_ns", "chief_id", "deputy_id", "step", "t_s (s)"] +
+              vec_header("r_measured_lvlh_m", 3, "m") + vec_header("v_measured_lvlh_m_s", 3, "m/s") +
+              vec_header("r_desired_lvlh_m", 3, "m") + vec_header("v_desired_lvlh_m_s", 3, "m/s") +
+              vec_header("deviation", 6) + vec_header("u_commanded_m_s2", 3, "m/s^2") +
+              vec_header("u_allocated_m_s2", 3, "m/s^2") + vec_header("delta_f_true_m_s2", 3, "m/s^2") +
+              ["theta_deputy_rad (rad)", "phi_deputy_rad (rad)", "theta_chief_rad (rad)", "phi_chief_rad (rad)",
+               "saturated"], rows)
+    return t
+
+
 def run_script(data_dir, out_dir):
     return subprocess.run([PYTHON, SCRIPT, data_dir, "--out", out_dir], capture_output=True, text=True,
                           timeout=300, env=dict(os.environ, MPLBACKEND="Agg"))
@@ -236,6 +302,8 @@ BASE_FIGURES = {"ground_track.png", "altitude.png", "orbital_elements.png", "den
                 "eclipse.png", "relative_lvlh.png"}
 ADCS_FIGURES = {"attitude_errors.png", "wheel_momenta.png", "wheel_torques.png", "friction_estimates.png",
                 "dipole.png", "attitude_command.png"}
+FORMATION_FIGURES = {"formation_deviation.png", "formation_trajectory.png", "formation_control.png",
+                     "formation_plates.png"}
 
 
 # ------------------------------------------------------------------------------------------------------------
@@ -337,6 +405,39 @@ class HelperTest(unittest.TestCase):
         self.assertEqual(len(lon), 5)
         self.assertTrue(math.isnan(lon[2]) and math.isnan(lat[2]))
 
+    def test_orbital_period(self):
+        a = 7.2e6
+        want = 2 * math.pi * math.sqrt(a ** 3 / MU)
+        rv = [coe_to_rv(a, 0.1, math.radians(51.6), 0.3, 0.5, math.radians(nu)) for nu in range(0, 360, 15)]
+        r, v = np.array([x[0] for x in rv]), np.array([x[1] for x in rv])
+        self.assertRel(plot_run.orbital_period(r, v, MU), want, 1e-9, "elliptic, along the orbit")
+        self.assertRel(plot_run.orbital_period(r[3], v[3], MU), want, 1e-9, "single state")
+        self.assertTrue(math.isnan(plot_run.orbital_period(r[:1], 2 * v[:1], MU)))   # hyperbolic: no period
+        self.assertTrue(math.isnan(plot_run.orbital_period(np.zeros((0, 3)), np.zeros((0, 3)), MU)))
+
+    def test_flag_intervals(self):
+        t = np.arange(6) * 10.0
+        self.assertEqual(plot_run.flag_intervals(t, [0, 1, 1, 0, 1, 1]), [(10.0, 30.0), (40.0, 60.0)])
+        self.assertEqual(plot_run.flag_intervals(t, [1, 0, 0, 0, 0, 0]), [(0.0, 10.0)])
+        self.assertEqual(plot_run.flag_intervals(t, np.zeros(6, bool)), [])
+        self.assertEqual(plot_run.flag_intervals([], []), [])
+
+    def test_converged_since(self):
+        t = np.arange(10) * 10.0
+        er = np.array([5, 3, 0.5, 0.4, 2, 0.5, 0.3, 0.2, 0.1, 0.1])
+        ev = np.full(10, 1e-4)
+        self.assertEqual(plot_run.converged_since(t, er, ev), 50.0)      # for good: after the relapse at 40 s
+        ev2 = ev.copy()
+        ev2[7] = 1e-3                                                    # the limits are strict
+        self.assertEqual(plot_run.converged_since(t, er, ev2), 80.0)
+        er2 = er.copy()
+        er2[6] = np.nan                                                  # a missing sample is no proof
+        self.assertEqual(plot_run.converged_since(t, er2, ev), 70.0)
+        self.assertIsNone(plot_run.converged_since(t, np.append(er[:-1], 1.5), ev))
+        self.assertEqual(plot_run.converged_since(t, np.full(10, 0.9), ev), 0.0)
+        self.assertEqual(plot_run.converged_since(t, er * 10, ev, tol_r=10.0), 50.0)
+        self.assertIsNone(plot_run.converged_since([], [], []))
+
     def test_read_table_units_empty_cells_quotes(self):
         d = tempfile.mkdtemp()
         try:
@@ -425,7 +526,12 @@ class ScriptTest(unittest.TestCase):
         data = make_data_dir(os.path.join(self.tmp, "full"))
         out = os.path.join(self.tmp, "full_out")
         proc = run_script(data, out)
-        text = self.check_report(out, BASE_FIGURES | ADCS_FIGURES, set(), proc)
+        # no formation telemetry: no formation figures and no summary, and the report says why
+        text = self.check_report(out, BASE_FIGURES | ADCS_FIGURES, FORMATION_FIGURES, proc)
+        self.assertNotIn("summary:", proc.stdout)
+        self.assertNotIn("<h2>Summary</h2>", text)
+        self.assertIn("no cs_formation_telemetry.csv", text)
+        self.assertIn("plate&#x27;s angle θ", text)   # attitude_command.png from the plate angles
         self.assertIn("3-wheel", text)   # mode change named in the captions
         self.assertIn("mode_change", text)
         self.assertIn("PROC_FINISHED", text)   # last status per process
@@ -437,7 +543,7 @@ class ScriptTest(unittest.TestCase):
         out = os.path.join(self.tmp, "reduced_out")
         proc = run_script(data, out)
         # relative_lvlh.png still made: computed from the ECI states of the pair
-        text = self.check_report(out, BASE_FIGURES, ADCS_FIGURES, proc)
+        text = self.check_report(out, BASE_FIGURES, ADCS_FIGURES | FORMATION_FIGURES, proc)
         self.assertIn("ECI states", text)
         self.assertNotIn("attitude_errors", text)
 
@@ -456,6 +562,96 @@ class ScriptTest(unittest.TestCase):
         rd, vd = st.vec("r_eci_m", 3)[g["deputy"]], st.vec("v_eci_m_s", 3)[g["deputy"]]
         r_l, _ = plot_run.relative_lvlh(rc, vc, rd, vd)
         np.testing.assert_allclose(r_l, r, atol=1e-6)
+
+    # --- formation telemetry ---
+    SUMMARY = re.compile(r"^(\S+) → (\S+): \|e_r\| < 1 m and \|e_v\| < 1 mm/s for good from ([0-9.]+) (orbits|h) "
+                         r"\(t = ([0-9.e+]+) s\); final \|e_r\| = (\S+) m, \|e_v\| = (\S+) mm/s; "
+                         r"saturated in (\d+) of (\d+) steps \(([0-9.]+) %\)\.$")
+
+    def summaries(self, proc, text):
+        """The summary lines printed, each also in index.html."""
+        lines = [ln[len("summary: "):] for ln in proc.stdout.splitlines() if ln.startswith("summary: ")]
+        self.assertIn("<h2>Summary</h2>", text)
+        for ln in lines:
+            self.assertIn("<li>%s</li>" % html.escape(ln), text)
+        return lines
+
+    def check_converged(self, line, chief, dep, t, t_conv, divisor, unit):
+        m = self.SUMMARY.match(line)
+        self.assertIsNotNone(m, line)
+        self.assertEqual(m.group(1), chief)
+        self.assertEqual(m.group(2), dep["name"])
+        self.assertEqual(m.group(4), unit)
+        self.assertAlmostEqual(float(m.group(5)), t_conv, delta=1e-6, msg=line)
+        self.assertAlmostEqual(float(m.group(3)), t_conv / divisor, delta=1e-3 * t_conv / divisor, msg=line)
+        er, ev = formation_norms(dep, t)
+        self.assertAlmostEqual(float(m.group(6)), er[-1], delta=0.01 * er[-1], msg=line)
+        self.assertAlmostEqual(float(m.group(7)), ev[-1] * 1e3, delta=0.01 * ev[-1] * 1e3, msg=line)
+        n_sat = int(math.ceil(dep["t_sat"] / 10.0))
+        self.assertEqual(int(m.group(8)), n_sat)
+        self.assertEqual(int(m.group(9)), len(t))
+        self.assertAlmostEqual(float(m.group(10)), 100.0 * n_sat / len(t), delta=0.051)
+
+    @staticmethod
+    def first_crossing(dep, step_s=10.0):
+        """First sample after which the monotone decay E0 exp(−t/τ) keeps |e_r| < 1 m and |e_v| < 1 mm/s."""
+        t_limit = dep["tau"] * math.log(FORMATION_E0_M * max(1.0, dep["ratio"]))
+        return (math.floor(t_limit / step_s) + 1) * step_s
+
+    def test_formation_one_deputy(self):
+        data = make_data_dir(os.path.join(self.tmp, "formation1"))
+        # converges at ~5530 s, but a bump at 9000 s breaks the criterion again: "for good" only after it
+        dep = formation_deputy("deputy", 1200.0, bump=(9000.0, 5.0, 200.0))
+        t = write_formation_table(data, [dep])
+        out = os.path.join(self.tmp, "formation1_out")
+        proc = run_script(data, out)
+        text = self.check_report(out, BASE_FIGURES | ADCS_FIGURES | FORMATION_FIGURES, set(), proc)
+        lines = self.summaries(proc, text)
+        self.assertEqual(len(lines), 1, lines)
+        er, ev = formation_norms(dep, t)
+        bad = np.nonzero((er >= 1.0) | (ev >= 1e-3))[0]
+        t_conv = t[bad[-1] + 1]
+        self.assertGreater(t_conv, 9000.0)
+        self.assertGreater(t_conv - self.first_crossing(dep), 3000.0)
+        period = 2 * math.pi * math.sqrt((RE + 400e3) ** 3 / MU)
+        self.check_converged(lines[0], "chief", dep, t, t_conv, period, "orbits")
+        self.assertIn("time in orbits of chief", text)
+        self.assertNotIn("no cs_formation_telemetry.csv", text)
+
+    def test_formation_three_deputies(self):
+        data = make_data_dir(os.path.join(self.tmp, "formation3"), with_adcs=False)
+        deps = [formation_deputy("deputy", 1200.0),
+                formation_deputy("deputy-2", 1500.0, ratio=2.0, t_sat_s=400.0),   # |e_v| sets the time
+                formation_deputy("deputy-3", 8000.0)]                              # still 25 m off at the end
+        t = write_formation_table(data, deps)
+        out = os.path.join(self.tmp, "formation3_out")
+        proc = run_script(data, out)
+        text = self.check_report(out, BASE_FIGURES | FORMATION_FIGURES, ADCS_FIGURES, proc)
+        lines = self.summaries(proc, text)
+        self.assertEqual(len(lines), 3, lines)
+        period = 2 * math.pi * math.sqrt((RE + 400e3) ** 3 / MU)
+        for line, dep in zip(lines[:2], deps[:2]):
+            self.check_converged(line, "chief", dep, t, self.first_crossing(dep), period, "orbits")
+        er, ev = formation_norms(deps[2], t)
+        self.assertEqual(lines[2], "chief → deputy-3: not converged (|e_r| < 1 m and |e_v| < 1 mm/s not held at "
+                                   "the end, t = %.6g s); final |e_r| = %.3g m, |e_v| = %.3g mm/s; saturated in 26 "
+                                   "of %d steps (%.1f %%)." % (t[-1], er[-1], ev[-1] * 1e3, len(t),
+                                                               2600.0 / len(t)))
+
+    def test_formation_without_chief_state_in_hours(self):
+        # the chief has no recorded states: no orbital period, so the formation figures use hours; this run also
+        # carries an attitude command of the older layout (u instead of the plate angles)
+        data = make_data_dir(os.path.join(self.tmp, "formation_h"), orbits=0.5, legacy_command=True)
+        dep = formation_deputy("deputy", 300.0)
+        t = write_formation_table(data, [dep], chief="lead", orbits=0.5)
+        out = os.path.join(self.tmp, "formation_h_out")
+        proc = run_script(data, out)
+        text = self.check_report(out, BASE_FIGURES | ADCS_FIGURES | FORMATION_FIGURES, set(), proc)
+        lines = self.summaries(proc, text)
+        self.assertEqual(len(lines), 1, lines)
+        self.check_converged(lines[0], "lead", dep, t, self.first_crossing(dep), 3600.0, "h")
+        self.assertIn("time in hours", text)
+        self.assertIn("LVLH, µm/s²", text)   # attitude_command.png from u
 
     def test_no_satellite_state_fails_clearly(self):
         data = make_data_dir(os.path.join(self.tmp, "nostate"), orbits=0.2, with_adcs=False)

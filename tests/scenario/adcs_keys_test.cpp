@@ -445,7 +445,7 @@ TEST(AdcsKeys, GuidanceErrors) {
   const Caught mode = load_error(base + "        mode: nadri\n");
   EXPECT_SCENARIO_ERROR(mode, 14, 15, "satellites[0].adcs.guidance.mode");
   EXPECT_CONTAINS(mode.what,
-                  "expected one of nadir, inertial-hold, scan; got 'nadri', did you mean 'nadir'?");
+                  "expected one of nadir, inertial-hold, scan, commanded; got 'nadri', did you mean 'nadir'?");
   const Caught rate = load_error(base + "        max_rate_deg_s: 0\n");
   EXPECT_SCENARIO_ERROR(rate, 14, 25, "satellites[0].adcs.guidance.max_rate_deg_s");
   const Caught not_scan = load_error(base + "        segments: []\n");

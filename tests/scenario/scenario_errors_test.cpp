@@ -77,7 +77,7 @@ TEST(ScenarioErrors, UnknownKeyListsAllowedKeys) {
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 10, 1, "no_such_key_check");
   EXPECT_EQ(c.what,
             "inline.yaml:10:1: key 'no_such_key_check': unknown key (allowed here: name, epoch, step_s, "
-            "duration_s, constants, environment, integrator, run, recording, failures, satellites)");
+            "duration_s, constants, environment, integrator, run, recording, failures, satellites, formation)");
 }
 
 TEST(ScenarioErrors, UnknownKeySuggestsClosest) {

@@ -24,6 +24,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.patches  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
@@ -41,6 +42,8 @@ MAX_POINTS = 20000          # per plotted line; longer series are decimated
 DPI = 110
 CHUNK_ROWS = 100000         # CSV rows converted to numpy at a time (bounds memory for 10^6-row tables)
 FAST_PATH_MIN_BYTES = 1 << 20   # tables at least this large are tried with np.loadtxt first
+CONVERGED_R_M = 1.0         # the formation's convergence criterion: |e_r| < 1 m and |e_v| < 1 mm/s
+CONVERGED_V_M_S = 1e-3
 
 
 # ----------------------------------------------------------------------------------------------------------------
@@ -232,6 +235,41 @@ def time_axis(duration_s):
     if duration_s <= 3 * 3600.0:
         return 60.0, "min"
     return 3600.0, "h"
+
+
+def orbital_period(r, v, mu):
+    """Keplerian period 2π √(ā³/μ) (s) for the mean osculating semi-major axis ā of ECI states (3,) or (N,3).
+    Returns NaN if there are no states or the orbit is not bound."""
+    r, _ = _rows(r)
+    v, _ = _rows(v)
+    if r.shape[0] == 0:
+        return float("nan")
+    a = np.nanmean(orbital_elements(r, v, mu)["a_m"])
+    return float(2.0 * np.pi * math.sqrt(a ** 3 / mu)) if np.isfinite(a) and a > 0 else float("nan")
+
+
+def flag_intervals(t, flag):
+    """[(t_start, t_end)] of the runs of True in flag, sampled at the times t. A sample's flag holds until the
+    next sample; the flag of the last sample holds for one more sample spacing."""
+    t = np.asarray(t, dtype=float)
+    f = np.asarray(flag, dtype=bool)
+    if f.size == 0:
+        return []
+    edges = np.diff(np.concatenate([[0], f.astype(np.int8), [0]]))
+    starts, ends = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]
+    t_end = np.append(t[1:], t[-1] + (t[-1] - t[-2] if t.size > 1 else 0.0))
+    return [(float(t[a]), float(t_end[b - 1])) for a, b in zip(starts, ends)]
+
+
+def converged_since(t, err_r, err_v, tol_r=CONVERGED_R_M, tol_v=CONVERGED_V_M_S):
+    """Time from which |e_r| < tol_r and |e_v| < tol_v hold to the end of the series: the time of the first
+    sample after the last one that misses either (NaN counts as a miss). None if the last sample misses."""
+    t = np.asarray(t, dtype=float)
+    ok = (np.asarray(err_r, dtype=float) < tol_r) & (np.asarray(err_v, dtype=float) < tol_v)
+    if ok.size == 0 or not ok[-1]:
+        return None
+    bad = np.nonzero(~ok)[0]
+    return float(t[bad[-1] + 1]) if bad.size else float(t[0])
 
 
 # ----------------------------------------------------------------------------------------------------------------
@@ -474,6 +512,7 @@ class Report:
         self.out_dir = out_dir
         self.figures = []      # (file name, caption)
         self.notes = []        # why something was left out
+        self.summaries = []    # one-line results shown above the figures
         self.info = {}
         self.env_model = None
         self.colors = {}
@@ -493,6 +532,10 @@ class Report:
     def note(self, text):
         self.notes.append(text)
         print("note: " + text, file=sys.stderr)
+
+    def summary(self, text):
+        self.summaries.append(text)
+        print("summary: " + text)
 
     def constant(self, name, default):
         """From run_info.json, else the environment_model table, else the default."""
@@ -609,6 +652,12 @@ class Report:
         cmd = self.load("cs/attitude_command")
         if cmd is not None:
             self.fig_attitude_command(cmd)
+        ft = self.load("cs/formation_telemetry")
+        if ft is not None:
+            self.fig_formation(ft)
+        elif self.info.get("pairs"):
+            self.note("no cs_formation_telemetry.csv: formation deviation, trajectory, control and plate "
+                      "figures left out")
         self.write_index()
 
     def _time(self, table, idx):
@@ -885,10 +934,7 @@ class Report:
                 # intervals from the full series (decimation could drop short eclipses); a sample's flag holds
                 # until the next sample
                 if f.size:
-                    edges = np.diff(np.concatenate([[0], f.astype(np.int8), [0]]))
-                    starts, ends = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]
-                    t_end = np.append(t[1:], t[-1] + (t[-1] - t[-2] if t.size > 1 else 0.0))
-                    bars = [(t[a], t_end[b - 1] - t[a]) for a, b in zip(starts, ends)]
+                    bars = [(a, b - a) for a, b in flag_intervals(t, f)]
                     ax.broken_barh(bars, (j, 0.8), facecolors=self.color(s), alpha=0.85)
                 ax.plot([t[0], t[-1]], [j, j], color=self.color(s), lw=0.6)
             ax.set_yticks(np.arange(len(keys)) + 0.4)
@@ -942,15 +988,11 @@ class Report:
         rel = self.load("cs/relative_state")
         pairs = [tuple(map(str, p[:2])) for p in (self.info.get("pairs") or []) if len(p) >= 2]
         series = {}   # (chief, deputy) -> (t, r_lvlh, v_lvlh, source)
-        if rel is not None and rel.has("chief_id") and rel.has("deputy_id") and rel.has_vec("r_lvlh_m", 3):
-            key = np.char.add(np.char.add(np.asarray(rel["chief_id"]).astype(str), "\x1f"),
-                              np.asarray(rel["deputy_id"]).astype(str))
-            rel.columns["_pair"] = key
+        if rel is not None and rel.has_vec("r_lvlh_m", 3):
             r_all = rel.vec("r_lvlh_m", 3)
             v_all = rel.vec("v_lvlh_m_s", 3) if rel.has_vec("v_lvlh_m_s", 3) else np.full_like(r_all, np.nan)
-            for pk, idx in group_by(rel, "_pair").items():
-                c, dep = pk.split("\x1f", 1)
-                series[(c, dep)] = (self._time(rel, idx), r_all[idx], v_all[idx], "cs/relative_state")
+            for pair, idx in self._pair_groups(rel).items():
+                series[pair] = (self._time(rel, idx), r_all[idx], v_all[idx], "cs/relative_state")
             for p in series:
                 if p not in pairs:
                     pairs.append(p)
@@ -1205,15 +1247,23 @@ class Report:
 
     # --- formation commands ---------------------------------------------------------------------------------
     def fig_attitude_command(self, cmd):
-        key = "target_sat_id" if cmd.has("target_sat_id") else None
-        if key is None or not cmd.has_vec("u_commanded_m_s2", 3):
+        """attitude_command.png: what the formation controller commands each target, per target satellite —
+        the plate angles θ, φ (the current AttitudeCommand), or u (older recordings carry u_commanded_m_s2)."""
+        if not cmd.has("target_sat_id"):
             return
-        groups = group_by(cmd, key)
+        groups = group_by(cmd, "target_sat_id")
         keys = self._ordered(list(groups))
+        for s in keys:
+            self.color(s)
+        if cmd.has_vec("u_commanded_m_s2", 3):
+            self._fig_commanded_u(cmd, groups, keys)
+        elif cmd.has("theta_rad") and cmd.has("phi_rad"):
+            self._fig_commanded_plates(cmd, groups, keys)
+
+    def _fig_commanded_u(self, cmd, groups, keys):
         u = cmd.vec("u_commanded_m_s2", 3) * 1e6
         fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
         for s in keys:
-            self.color(s)
             idx = groups[s]
             k = decimate_indices(len(idx))
             t = self.tx(self._time(cmd, idx[k]))
@@ -1228,6 +1278,336 @@ class Report:
         fig.tight_layout()
         self.save(fig, "attitude_command.png",
                   "Control acceleration the formation controller commands for each target (LVLH, µm/s²).")
+
+    def _fig_commanded_plates(self, cmd, groups, keys):
+        theta = np.degrees(np.asarray(cmd["theta_rad"], dtype=float))
+        phi = np.degrees(np.asarray(cmd["phi_rad"], dtype=float))
+        fig, axes = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True)
+        for s in keys:
+            idx = groups[s]
+            k = decimate_indices(len(idx))
+            t = self.tx(self._time(cmd, idx[k]))
+            axes[0].plot(t, theta[idx[k]], label=s, drawstyle="steps-post", **self.sty(s))
+            p, tp = break_wraps(phi[idx[k]], 180.0, t)
+            axes[1].plot(tp, p, label=s, drawstyle="steps-post", **self.sty(s))
+        axes[0].set_ylabel("θ (deg)")
+        axes[0].set_title("Commanded plate angle to the flow θ ([AERO] eq. 6), per target satellite")
+        self._azimuth_axis(axes[1])
+        axes[1].set_ylabel("φ (deg)")
+        axes[1].set_title("Commanded plate azimuth about the flow φ")
+        for ax in axes:
+            ax.grid(True, alpha=0.5)
+        axes[-1].set_xlabel(self.time_label())
+        self.legend(axes[0], len(keys))
+        fig.tight_layout()
+        self.save(fig, "attitude_command.png",
+                  "Plate attitude the formation controller commands each target at every controller step: the "
+                  "plate's angle θ to the flow and its azimuth φ about it (deg, held until the next command).")
+
+    # --- 10 formation control ([AERO] Figs. 9-14) -----------------------------------------------------------
+    def _pair_groups(self, table):
+        """{(chief_id, deputy_id): row indices in step order} of a table keyed by chief and deputy."""
+        if not (table.has("chief_id") and table.has("deputy_id")):
+            return {}
+        table.columns["_pair"] = np.char.add(np.char.add(np.asarray(table["chief_id"]).astype(str), "\x1f"),
+                                             np.asarray(table["deputy_id"]).astype(str))
+        return {tuple(pk.split("\x1f", 1)): idx for pk, idx in group_by(table, "_pair").items()}
+
+    def _formation_series(self, ft):
+        """{(chief, deputy): dict of that pair's cs_formation_telemetry.csv arrays}, deputies in report order.
+        Keys: t, sat (saturated flag), e (N,6 deviation), er, ev (its norms), rm, rd (measured and desired
+        r_lvlh), u_cmd, u_alloc, df (control and true differential accelerations), theta_d, phi_d, theta_c,
+        phi_c (rad). An array the table lacks is None."""
+        groups = self._pair_groups(ft)
+        vec = {}
+        for name in ("r_measured_lvlh_m", "v_measured_lvlh_m_s", "r_desired_lvlh_m", "v_desired_lvlh_m_s",
+                     "u_commanded_m_s2", "u_allocated_m_s2", "delta_f_true_m_s2"):
+            vec[name] = ft.vec(name, 3) if ft.has_vec(name, 3) else None
+        if ft.has_vec("deviation", 6):
+            e_all = ft.vec("deviation", 6)
+        elif all(vec[n] is not None for n in ("r_measured_lvlh_m", "v_measured_lvlh_m_s", "r_desired_lvlh_m",
+                                               "v_desired_lvlh_m_s")):
+            e_all = np.hstack([vec["r_measured_lvlh_m"] - vec["r_desired_lvlh_m"],
+                               vec["v_measured_lvlh_m_s"] - vec["v_desired_lvlh_m_s"]])
+        else:
+            e_all = None
+        sat = to_bool(ft["saturated"]) if ft.has("saturated") else None
+        out = {}
+        deputies = self._ordered(_ordered_unique(np.array([d for _, d in groups], dtype=str)) if groups else [])
+        for pair in sorted(groups, key=lambda p: (deputies.index(p[1]), p[0])):
+            idx = groups[pair]
+            d = {"t": self._time(ft, idx), "sat": sat[idx] if sat is not None else None,
+                 "e": e_all[idx] if e_all is not None else None}
+            if d["e"] is not None:
+                d["er"] = np.linalg.norm(d["e"][:, :3], axis=1)
+                d["ev"] = np.linalg.norm(d["e"][:, 3:], axis=1)
+            for key, name in (("rm", "r_measured_lvlh_m"), ("rd", "r_desired_lvlh_m"), ("u_cmd", "u_commanded_m_s2"),
+                              ("u_alloc", "u_allocated_m_s2"), ("df", "delta_f_true_m_s2")):
+                d[key] = vec[name][idx] if vec[name] is not None else None
+            for key in ("theta_deputy_rad", "phi_deputy_rad", "theta_chief_rad", "phi_chief_rad"):
+                short = key.replace("_deputy_rad", "_d").replace("_chief_rad", "_c")
+                d[short] = np.asarray(ft[key], dtype=float)[idx] if ft.has(key) else None
+            out[pair] = d
+        return out
+
+    def _formation_time(self, chiefs):
+        """(divisor, unit, caption text) of the formation figures' time axis: orbits of the first chief with
+        recorded states (period from its mean osculating semi-major axis), else hours."""
+        for c in chiefs:
+            if c in self.sat:
+                d = self.sat[c]
+                k = decimate_indices(len(d["t"]))
+                period = orbital_period(d["r"][k], d["v"][k], self.mu)
+                if math.isfinite(period) and period > 0:
+                    return period, "orbits", "time in orbits of %s (T = %.4g min, from its mean osculating " \
+                                             "semi-major axis)" % (c, period / 60.0)
+        return 3600.0, "h", "time in hours (no chief state to take an orbital period from)"
+
+    def ftx(self, t):
+        return np.asarray(t, dtype=float) / self.f_div
+
+    def f_time_label(self):
+        return "time (%s)" % ("orbits of %s" % self.f_chiefs[0] if self.f_unit == "orbits" else self.f_unit)
+
+    def f_label(self, pair):
+        """A pair's legend entry: the deputy, or 'chief → deputy' when the pairs have several chiefs."""
+        return pair[1] if len(self.f_chiefs) == 1 else "%s → %s" % pair
+
+    def fig_formation(self, ft):
+        series = self._formation_series(ft)
+        if not series:
+            self.note("cs_formation_telemetry.csv has no chief_id/deputy_id columns: formation figures left out")
+            return
+        self.f_chiefs = [str(c) for c in _ordered_unique(np.array([c for c, _ in series], dtype=str))]
+        self.f_div, self.f_unit, self.f_time_text = self._formation_time(self.f_chiefs)
+        for _, dep in series:
+            self.color(dep)
+        self.fig_formation_deviation(series)
+        self.fig_formation_trajectory(series)
+        self.fig_formation_control(series)
+        self.fig_formation_plates(series)
+        for pair, d in series.items():
+            self.summary(self.formation_summary(pair, d))
+
+    def formation_summary(self, pair, d):
+        """One line per pair: when the convergence criterion holds for good, the final deviation norms, and how
+        often the commanded control was saturated."""
+        crit = "|e_r| < %g m and |e_v| < %g mm/s" % (CONVERGED_R_M, CONVERGED_V_M_S * 1e3)
+        if d["e"] is None:
+            text = "%s → %s: no deviation columns" % pair
+        else:
+            t_conv = converged_since(d["t"], d["er"], d["ev"])
+            if t_conv is None:
+                text = "%s → %s: not converged (%s not held at the end, t = %.6g s)" % (pair + (crit, d["t"][-1]))
+            elif t_conv == d["t"][0]:
+                text = "%s → %s: %s for good from the start (t = %.6g s)" % (pair + (crit, t_conv))
+            else:
+                text = "%s → %s: %s for good from %.4g %s (t = %.6g s)" % (
+                    pair + (crit, t_conv / self.f_div, self.f_unit, t_conv))
+            text += "; final |e_r| = %.3g m, |e_v| = %.3g mm/s" % (d["er"][-1], d["ev"][-1] * 1e3)
+        if d["sat"] is None:
+            text += "; no saturation flag"
+        else:
+            n_sat = int(np.count_nonzero(d["sat"]))
+            text += "; saturated in %d of %d steps (%.1f %%)" % (n_sat, d["sat"].size, 100.0 * n_sat / d["sat"].size)
+        return text + "."
+
+    def _shade_saturated(self, ax, d):
+        """Grey bands over the controller steps whose command was saturated (from the full series)."""
+        if d["sat"] is None or not np.any(d["sat"]):
+            return
+        bars = [(self.ftx(a), self.ftx(b - a)) for a, b in flag_intervals(d["t"], d["sat"])]
+        ax.broken_barh(bars, (0, 1), transform=ax.get_xaxis_transform(), facecolors="0.6", alpha=0.3, lw=0,
+                       zorder=0)
+
+    def fig_formation_deviation(self, series):
+        """formation_deviation.png ([AERO] Figs. 9-10): e = x − x_d per LVLH axis and its norms on log axes with
+        the convergence thresholds."""
+        pairs = [p for p, d in series.items() if d["e"] is not None]
+        if not pairs:
+            self.note("cs_formation_telemetry.csv has no deviation (nor measured and desired states): "
+                      "formation_deviation.png left out")
+            return
+        fv, uv = si_prefix(np.concatenate([series[p]["e"][:, 3:] for p in pairs]), "m/s")
+        fig, axes = plt.subplots(4, 2, figsize=(13, 12.5), sharex=True)
+        names = ["x, along-track", "y, orbit normal", "z, radial"]
+        for p in pairs:
+            d = series[p]
+            k = decimate_indices(len(d["t"]))
+            t = self.ftx(d["t"][k])
+            st = self.sty(p[1])
+            for j in range(3):
+                axes[j, 0].plot(t, d["e"][k, j], label=self.f_label(p), **st)
+                axes[j, 1].plot(t, d["e"][k, 3 + j] * fv, label=self.f_label(p), **st)
+            axes[3, 0].semilogy(t, np.where(d["er"][k] > 0, d["er"][k], np.nan), label=self.f_label(p), **st)
+            axes[3, 1].semilogy(t, np.where(d["ev"][k] > 0, d["ev"][k], np.nan), label=self.f_label(p), **st)
+            t_conv = converged_since(d["t"], d["er"], d["ev"])
+            if t_conv is not None and t_conv > d["t"][0]:
+                for ax in axes[3]:
+                    ax.axvline(self.ftx(t_conv), color=st["color"], ls=":", lw=1.2)
+        for j, nm in enumerate(names):
+            axes[j, 0].set_ylabel("e_%s (m)" % nm[0])
+            axes[j, 0].set_title("position deviation e_%s" % nm)
+            axes[j, 1].set_ylabel("ė_%s (%s)" % (nm[0], uv))
+            axes[j, 1].set_title("velocity deviation ė_%s" % nm)
+        axes[3, 0].axhline(CONVERGED_R_M, color="k", ls="--", lw=1.0, label="%g m" % CONVERGED_R_M)
+        axes[3, 1].axhline(CONVERGED_V_M_S, color="k", ls="--", lw=1.0, label="%g mm/s" % (CONVERGED_V_M_S * 1e3))
+        axes[3, 0].set_ylabel("|e_r| (m)")
+        axes[3, 0].set_title("position deviation norm |e_r|")
+        axes[3, 1].set_ylabel("|e_v| (m/s)")
+        axes[3, 1].set_title("velocity deviation norm |e_v|")
+        for ax in axes.flat:
+            ax.grid(True, which="both" if ax.get_yscale() == "log" else "major", alpha=0.4)
+        for ax in axes[3]:
+            ax.set_xlabel(self.f_time_label())
+            self.legend(ax, len(pairs) + 1, loc="upper right")
+        fig.suptitle("Deviation from the desired relative motion e = x − x_d (chief's LVLH)")
+        fig.tight_layout()
+        self.save(fig, "formation_deviation.png",
+                  "Deviation e = x − x_d of each deputy's measured relative state from the desired one, per "
+                  "LVLH axis (m, %s), and its norms on log axes with the convergence criterion |e_r| < %g m, "
+                  "|e_v| < %g mm/s (dashed; dotted verticals: from here on it holds); %s."
+                  % (uv, CONVERGED_R_M, CONVERGED_V_M_S * 1e3, self.f_time_text))
+
+    def fig_formation_trajectory(self, series):
+        """formation_trajectory.png ([AERO] Figs. 11-12): measured (solid) and desired (dashed) relative
+        trajectories in the chief's LVLH x–z and x–y planes."""
+        pairs = [p for p, d in series.items() if d["rm"] is not None]
+        if not pairs:
+            self.note("cs_formation_telemetry.csv has no r_measured_lvlh_m columns: formation_trajectory.png "
+                      "left out")
+            return
+        rmax = max(np.nanmax(np.abs(series[p][key])) for p in pairs for key in ("rm", "rd")
+                   if series[p][key] is not None)
+        scale, unit = (1e3, "km") if rmax > 5e3 else (1.0, "m")
+        fig, axes = plt.subplots(1, 2, figsize=(13, 6.2))
+        for p in pairs:
+            d = series[p]
+            col = self.color(p[1])
+            k = decimate_indices(len(d["t"]))
+            for key, ls, mfc in (("rm", "-", col), ("rd", "--", "none")):
+                if d[key] is None:
+                    continue
+                r = d[key][k] / scale
+                for ax, j in zip(axes, (2, 1)):
+                    ax.plot(r[:, 0], r[:, j], color=col, ls=ls, lw=1.0,
+                            label=self.f_label(p) if key == "rm" else None)
+                    ax.plot(r[0, 0], r[0, j], "o", color=col, mfc=mfc, mec="k", ms=7)
+                    ax.plot(r[-1, 0], r[-1, j], "s", color=col, mfc=mfc, mec="k", ms=7)
+        for ax, lab in zip(axes, ("z, radial", "y, orbit normal")):
+            ax.plot(0, 0, "+", color="k", ms=12, mew=2)
+            ax.grid(True, alpha=0.5)
+            ensure_span(ax, "x", 1.0 / scale)
+            ensure_span(ax, "y", 1.0 / scale)
+            self._equal_if_sensible(ax)
+            ax.set_xlabel("x, along-track (%s)" % unit)
+            ax.set_ylabel("%s (%s)" % (lab, unit))
+        axes[0].set_title("In-plane: along-track x vs radial z")
+        axes[1].set_title("Along-track x vs orbit normal y")
+        h, lab = axes[0].get_legend_handles_labels()
+        h += [Line2D([], [], color="k", ls="-"), Line2D([], [], color="k", ls="--"),
+              Line2D([], [], ls="", marker="o", color="w", mec="k", ms=7),
+              Line2D([], [], ls="", marker="s", color="w", mec="k", ms=7),
+              Line2D([], [], ls="", marker="+", color="k", ms=12, mew=2)]
+        lab += ["measured", "desired", "start", "end", "chief"]
+        axes[1].legend(h, lab, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+        fig.suptitle("Relative trajectory in the chief's LVLH frame, measured and desired")
+        fig.tight_layout()
+        self.save(fig, "formation_trajectory.png",
+                  "Each deputy's measured (solid) and desired (dashed) relative trajectory in the chief's LVLH "
+                  "frame: along-track x vs radial z, and x vs orbit normal y (%s); circle = start, square = end "
+                  "(hollow for the desired motion)." % unit)
+
+    def fig_formation_control(self, series):
+        """formation_control.png ([AERO] Fig. 13): u = −K e commanded, u realised by the plate allocation and
+        the true differential aerodynamic acceleration, per LVLH axis, one row per deputy."""
+        pairs = [p for p, d in series.items() if any(d[key] is not None for key in ("u_cmd", "u_alloc", "df"))]
+        if not pairs:
+            self.note("cs_formation_telemetry.csv has no control columns: formation_control.png left out")
+            return
+        data = [series[p][key] for p in pairs for key in ("u_cmd", "u_alloc", "df") if series[p][key] is not None]
+        factor, unit = si_prefix(np.concatenate(data), "m/s²")
+        lines = [("u_cmd", "u commanded (−K e)", dict(color="C0", ls="-", lw=1.2)),
+                 ("u_alloc", "u allocated (plates, assumed ρ)", dict(color="C1", ls="--", lw=1.2)),
+                 ("df", "Δf true (deputy − chief)", dict(color="C2", ls=":", lw=1.2))]
+        n = len(pairs)
+        fig, axes = plt.subplots(n, 3, figsize=(15, 2.7 * n + 1.3), sharex=True, squeeze=False)
+        names = ["x, along-track", "y, orbit normal", "z, radial"]
+        for row, p in enumerate(pairs):
+            d = series[p]
+            k = decimate_indices(len(d["t"]))
+            t = self.ftx(d["t"][k])
+            for j in range(3):
+                ax = axes[row, j]
+                self._shade_saturated(ax, d)
+                for key, _, st in lines:
+                    if d[key] is not None:
+                        ax.plot(t, d[key][k, j] * factor, **st)
+                ax.set_title("%s — %s" % (self.f_label(p), names[j]), fontsize="medium")
+                ax.set_ylabel("u_%s (%s)" % (names[j][0], unit))
+                ax.grid(True, alpha=0.5)
+        for ax in axes[-1]:
+            ax.set_xlabel(self.f_time_label())
+        fig.tight_layout()
+        used = [(lab, st) for key, lab, st in lines if any(series[p][key] is not None for p in pairs)]
+        h = [Line2D([], [], **st) for _, st in used] + [matplotlib.patches.Patch(color="0.6", alpha=0.3)]
+        fig.legend(h, [lab for lab, _ in used] + ["saturated"], loc="lower center", bbox_to_anchor=(0.5, 1.0),
+                   ncol=len(h), fontsize="small")
+        self.save(fig, "formation_control.png",
+                  "Control acceleration per LVLH axis (%s): u = −K e commanded, u allocated (what the plates "
+                  "realise with the controller's assumed density; equals u when feasible) and the true "
+                  "differential aerodynamic acceleration deputy − chief; grey bands: saturated steps; %s."
+                  % (unit, self.f_time_text))
+
+    @staticmethod
+    def _azimuth_axis(ax):
+        """Whole-circle limits (−180…180° or 0…360°, whichever holds the lines) with ticks every 90°."""
+        ys = [np.asarray(ln.get_ydata(), dtype=float) for ln in ax.lines]
+        ys = np.concatenate([y[np.isfinite(y)] for y in ys]) if ys else np.zeros(0)
+        if ys.size == 0:
+            return
+        for lo in (-180.0, 0.0):
+            if ys.min() >= lo - 1e-9 and ys.max() <= lo + 360.0 + 1e-9:
+                ax.set_ylim(lo, lo + 360.0)
+                ax.set_yticks(np.arange(lo, lo + 361.0, 90.0))
+                return
+
+    def fig_formation_plates(self, series):
+        """formation_plates.png ([AERO] Fig. 14): the plate angles θ (to the flow) and φ (azimuth about it) of
+        deputy and chief the allocation asks for, in degrees."""
+        panels = [("theta_d", "θ deputy"), ("theta_c", "θ chief"), ("phi_d", "φ deputy"), ("phi_c", "φ chief")]
+        pairs = [p for p, d in series.items() if any(d[key] is not None for key, _ in panels)]
+        if not pairs:
+            self.note("cs_formation_telemetry.csv has no plate angles: formation_plates.png left out")
+            return
+        fig, axes = plt.subplots(2, 2, figsize=(13, 7.5), sharex=True)
+        for p in pairs:
+            d = series[p]
+            k = decimate_indices(len(d["t"]))
+            t = self.ftx(d["t"][k])
+            for ax, (key, _) in zip(axes.flat, panels):
+                if d[key] is None:
+                    continue
+                y, tt = np.degrees(d[key][k]), t
+                if key.startswith("phi"):
+                    y, tt = break_wraps(y, 180.0, t)
+                ax.plot(tt, y, label=self.f_label(p), drawstyle="steps-post", **self.sty(p[1]))
+        for ax, (key, lab) in zip(axes.flat, panels):
+            if key.startswith("phi"):
+                self._azimuth_axis(ax)
+            ax.set_ylabel("%s (deg)" % lab)
+            ax.set_title(("plate angle to the flow, " if key.startswith("theta") else "plate azimuth about the "
+                          "flow, ") + lab)
+            ax.grid(True, alpha=0.5)
+        for ax in axes[1]:
+            ax.set_xlabel(self.f_time_label())
+        self.legend(axes[0, 0], len(pairs))
+        fig.suptitle("Plate attitudes the allocation commands (per pair)")
+        fig.tight_layout()
+        self.save(fig, "formation_plates.png",
+                  "Plate angles of deputy and chief from the allocation at each controller step: θ, the angle "
+                  "between the plate and the flow, and φ, its azimuth about the flow (deg, held until the next "
+                  "step; φ lines break where it wraps); %s." % self.f_time_text)
 
     # --- 9 index.html ---------------------------------------------------------------------------------------
     def write_index(self):
@@ -1282,6 +1662,10 @@ class Report:
                            % (e(topic), e(str(counts[topic])), e(fn) if present else "—"))
             out.append("</table>")
         out += self._process_table()
+        if self.summaries:
+            out.append("<h2>Summary</h2><ul>")
+            out += ["<li>%s</li>" % e(n) for n in self.summaries]
+            out.append("</ul>")
         out.append("<h2>Figures</h2>")
         if self.figures:
             out.append("<ul>" + "".join("<li><a href=\"#%s\">%s</a></li>" % (e(f), e(f)) for f, _ in self.figures)
