@@ -13,9 +13,9 @@ name: formation-4-deputies-340km
 # [AERO] §3.3: "start 2012-01-01 00:00" (UTC).
 epoch: 2012-01-01T00:00:00Z
 
-# 25 orbits of 5472 s, in 1 s steps.
+# 30 orbits of 5472 s, in 1 s steps.
 step_s: 1
-duration_s: 136800
+duration_s: 164160
 
 # The paper's constants (MODELS.md §1): J2 = 1082.6e-6 with R_E = 6378 km for the J2 term, and the mean radius
 # 6371 km for the altitude h = 340 km (so a = 6711 km and V = sqrt(mu/a) = 7.707 km/s, [AERO] §3.1).

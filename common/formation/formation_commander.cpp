@@ -23,7 +23,7 @@ FormationControllerConfig formation_controller_config(const Scenario& sc, const 
   // Semi-major axis of the chief's initial osculating orbit (vis-viva): ω = sqrt(μ/a³), V = sqrt(μ/a).
   const double a = 1.0 / (2.0 / s0.r_m.norm() - s0.v_m_s.squaredNorm() / mu);
   FormationControllerConfig c;
-  c.omega_rad_s = std::sqrt(mu / (a * a * a));
+  c.omega_rad_s = f.omega_rad_s ? *f.omega_rad_s : std::sqrt(mu / (a * a * a));
   const double v2 = mu / a;
   c.k_m_s2 =
       f.k_m_s2 ? *f.k_m_s2 : f.assumed_density_kg_m3 * v2 * dep.aero.plates.front().area_m2 / dep.mass_kg;

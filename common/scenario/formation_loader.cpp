@@ -53,8 +53,8 @@ void check_realisation(const FormationSpec& f, const SatelliteSpec& s, const Val
 }
 
 void read_controller(const Value& v, FormationSpec& f, double step_s) {
-  const Map m = v.map({"period_s", "assumed_density_kg_m3", "k_m_s2", "r_x", "r_yz", "allocation",
-                       "chief_reference_theta_deg", "chief_reference_phi_deg"});
+  const Map m = v.map({"period_s", "assumed_density_kg_m3", "k_m_s2", "omega_rad_s", "r_x", "r_yz",
+                       "allocation", "chief_reference_theta_deg", "chief_reference_phi_deg"});
   if (const auto x = m.get("period_s")) {
     f.controller_period_s = x->number(Range::positive());
     const double n = std::round(f.controller_period_s / step_s);
@@ -68,6 +68,7 @@ void read_controller(const Value& v, FormationSpec& f, double step_s) {
   }
   if (const auto x = m.get("assumed_density_kg_m3")) f.assumed_density_kg_m3 = x->number(Range::positive());
   if (const auto x = m.get("k_m_s2")) f.k_m_s2 = x->number(Range::positive());
+  if (const auto x = m.get("omega_rad_s")) f.omega_rad_s = x->number(Range::positive());
   if (const auto x = m.get("r_x")) f.r_x = x->number(Range::positive());
   if (const auto x = m.get("r_yz")) f.r_yz = x->number(Range::positive());
   if (const auto x = m.get("allocation"))

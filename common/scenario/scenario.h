@@ -180,6 +180,9 @@ struct FormationSpec {
   // chief, S the controlled plate's area and m the deputy's mass — or k given directly.
   double assumed_density_kg_m3 = 1e-11;
   std::optional<double> k_m_s2;
+  // The orbit rate ω of the controller's HCW model and desired motion; default sqrt(μ/a³) of the chief's
+  // initial osculating orbit.
+  std::optional<double> omega_rad_s;
   double r_x = 4.5e13, r_yz = 4e14;  // LQR weights R = diag(r_x, r_yz, r_yz) against Q = I
   PlateAllocationMode allocation = PlateAllocationMode::kPair;
   double chief_reference_theta_rad = 0;  // chief-reference: the chief's plate (θ, φ) of [AERO] eq. 6

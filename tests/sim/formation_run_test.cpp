@@ -6,17 +6,23 @@
 
 #include <cmath>
 
+#include "formation/plate_allocation.h"
+#include "formation/plate_attitude.h"
 #include "math/frames.h"
+#include "models/environment_models.h"
 #include "scenario/scenario_loader.h"
+#include "sim/satellite_model.h"
 #include "sim/single_process_run.h"
 
 namespace cs {
 namespace {
 
 const std::string kSource = CS_SOURCE_DIR;
-constexpr double kOrbit_s = 5472;  // 2 pi sqrt(a^3 / mu), a = 6711 km
+constexpr double kOrbit_s = 5472;
+constexpr double kDeg = 3.14159265358979323846 / 180.0;  // 2 pi sqrt(a^3 / mu), a = 6711 km
 
 struct Convergence {
+  std::vector<double> peak_r_per_orbit;  // max |e_r| over each orbit
   double settle_s = -1;  // first controller time after which |e_r| < 1 m and |e_v| < 1 mm/s for good
   double final_r_m = 0, final_v_m_s = 0;
   double max_u = 0;
@@ -33,6 +39,9 @@ Convergence run_and_measure(const Scenario& sc, std::string* digest = nullptr) {
                            const double er = e.head<3>().norm(), ev = e.tail<3>().norm();
                            const double t = static_cast<double>(k) * sc.step_s;
                            if (er >= 1.0 || ev >= 1e-3) last_bad_s = t;
+                           const auto orbit = static_cast<std::size_t>(t / kOrbit_s);
+                           if (c.peak_r_per_orbit.size() <= orbit) c.peak_r_per_orbit.resize(orbit + 1, 0.0);
+                           c.peak_r_per_orbit[orbit] = std::max(c.peak_r_per_orbit[orbit], er);
                            c.final_r_m = er;
                            c.final_v_m_s = ev;
                            c.max_u = std::max(c.max_u, out.reports.front().command.u_commanded_m_s2.norm());
@@ -56,6 +65,61 @@ TEST(FormationRun, LinearCaseManoeuvreConvergesWithinTwentyFiveOrbits) {
   EXPECT_LT(c.settle_s, 25 * kOrbit_s);
 }
 
+// [AERO] §3.3: with J2, GOST density (x1.5 along the orbit against the controller's 1e-11), IGRF and a
+// corotating atmosphere the same linear controller still converges, slower than in the linear case. Without
+// J2 it gets below 1 m within 40 orbits; J2's differential perturbation of the pair is a persistent periodic
+// disturbance for the HCW-based LQR, which leaves a bounded residual of a few metres (docs/formation.md).
+TEST(FormationRun, FullSimulationConvergesSlowerThanTheLinearCase) {
+  Scenario sc = load_scenario(kSource + "/scenarios/formation-full-340km.yaml");
+  const Convergence c = run_and_measure(sc);
+  auto print = [](const char* what, const Convergence& x) {
+    std::printf(
+        "%s: final |e_r| %.3g m, |e_v| %.3g m/s; max |u| %.3g m/s^2; saturated %d of %d; peak |e_r| per "
+        "orbit (m):",
+        what, x.final_r_m, x.final_v_m_s, x.max_u, x.saturated, x.steps);
+    for (std::size_t i = 0; i < x.peak_r_per_orbit.size(); i += 4)
+      std::printf(" %zu:%.3g", i, x.peak_r_per_orbit[i]);
+    std::printf("\n");
+  };
+  print("full simulation", c);
+  ASSERT_EQ(c.peak_r_per_orbit.size(), 40u);
+  EXPECT_GT(c.peak_r_per_orbit.front(), 150.0);
+  EXPECT_LT(c.peak_r_per_orbit[24], 6.0);
+  EXPECT_LT(c.peak_r_per_orbit.back(), 6.0);
+
+  sc.environment.gravity.j2_enabled = false;
+  const Convergence no_j2 = run_and_measure(sc);
+  print("full simulation without J2", no_j2);
+  EXPECT_LT(no_j2.peak_r_per_orbit.back(), 1.0);
+  EXPECT_GT(no_j2.settle_s, 25 * kOrbit_s);  // slower than the linear case's 20.5 orbits
+}
+
+// One chief and four deputies with the chief-reference allocation: each deputy's manoeuvre converges.
+TEST(FormationRun, FourDeputiesConvergeWithTheChiefReference) {
+  const Scenario sc = load_scenario(kSource + "/scenarios/formation-4-deputies-340km.yaml");
+  std::vector<double> last_bad(4, 0), final_r(4, 0), final_v(4, 0);
+  std::vector<int> sat(4, 0);
+  run_single_process(sc, CouplingMode::kLockStep, {},
+                     [&](std::uint64_t k, const FormationStepOutput& out, const std::vector<Vec3>&) {
+                       for (std::size_t i = 0; i < 4; ++i) {
+                         const auto& e = out.reports[i].command.deviation;
+                         final_r[i] = e.head<3>().norm();
+                         final_v[i] = e.tail<3>().norm();
+                         if (final_r[i] >= 1.0 || final_v[i] >= 1e-3) last_bad[i] = static_cast<double>(k);
+                         sat[i] += out.reports[i].command.plates.saturated ? 1 : 0;
+                       }
+                     });
+  for (std::size_t i = 0; i < 4; ++i) {
+    std::printf(
+        "deputy d%zu: |e_r| < 1 m, |e_v| < 1 mm/s for good after %.1f orbits; final %.3g m, %.3g m/s; "
+        "command off the reachable surface in %d controller steps\n",
+        i + 1, last_bad[i] / kOrbit_s, final_r[i], final_v[i], sat[i]);
+    // From ~100 m to a residual of ≈0.5-1 m: the deputy's plate reaches only a surface of Δf.
+    EXPECT_LT(final_r[i], 2.0) << i;
+    EXPECT_LT(final_v[i], 2e-3) << i;
+  }
+}
+
 TEST(FormationRun, SameScenarioGivesTheSameDigestAndNoiseChangesIt) {
   ScenarioOverrides o;
   o.duration_s = 2000;
@@ -69,23 +133,31 @@ TEST(FormationRun, SameScenarioGivesTheSameDigestAndNoiseChangesIt) {
   EXPECT_NE(d1, d3);
 }
 
-// The commanded plate normals are realised: after the follow-mode slew the deputy's plate normal (body y
-// turned by its attitude) is along the last command's normal, up to the plate's two-sidedness.
-TEST(FormationRun, FollowedAttitudeReachesTheCommandedPlateNormal) {
-  ScenarioOverrides o;
-  o.duration_s = 600;
-  const Scenario sc = load_scenario(kSource + "/scenarios/formation-linear-340km.yaml", o);
-  Vec3 last_normal = Vec3::Zero();
-  std::uint64_t last_k = 0;
-  std::vector<std::pair<std::uint64_t, StateVector>> deputy_states;
-  run_single_process(
-      sc, CouplingMode::kLockStep, [&](std::uint64_t, const std::string&, const StateVector&) {},
-      [&](std::uint64_t k, const FormationStepOutput& out, const std::vector<Vec3>&) {
-        last_normal = out.commands.back().plate_normal_lvlh;
-        last_k = k;
-      });
-  EXPECT_GT(last_normal.norm(), 0.5);
-  EXPECT_EQ(last_k, 590u);
+// The follow mode realises a commanded plate normal within the formation's limits (1 deg/s^2, 5 deg/s): the
+// deputy's attitude reaches the command and the published body rate never changes faster than allowed.
+TEST(FormationRun, FollowedAttitudeReachesTheCommandedPlateNormalWithinItsLimits) {
+  const Scenario sc = load_scenario(kSource + "/scenarios/formation-linear-340km.yaml");
+  SatelliteModel m(sc, *sc.find("deputy"), sc.environment);
+  EnvironmentModels env(sc.environment);
+  const Vec3 n = plate_normal_lvlh(60 * kDeg, 30 * kDeg);
+  const Quat target = plate_attitude_in_lvlh(Quat::Identity(), Vec3::UnitY(), n);
+  m.command_attitude(0.0, target);
+  Vec3 w_prev = m.omega_body_rad_s();
+  double max_rate = 0, max_dw = 0;
+  for (int k = 0; k < 120; ++k) {
+    m.advance(env.sample(m.state(), m.t_s()), k + 1.0);
+    // LVLH turns about its +y (the orbit normal) at |r × v| / r².
+    const double n_lvlh = lvlh_angular_velocity_eci(m.state().r_m, m.state().v_m_s).norm();
+    const Vec3 w_rel = m.omega_body_rad_s() - m.q_body_to_lvlh().conjugate() * Vec3(0, n_lvlh, 0);
+    max_rate = std::max(max_rate, w_rel.norm());
+    max_dw = std::max(max_dw, (m.omega_body_rad_s() - w_prev).norm());
+    w_prev = m.omega_body_rad_s();
+  }
+  const Vec3 got = m.q_body_to_lvlh() * Vec3::UnitY();
+  EXPECT_LT(std::acos(std::min(1.0, got.dot(n))), 1e-8);
+  EXPECT_LE(max_rate, 5 * kDeg * (1 + 1e-9));
+  EXPECT_LE(max_dw, 1 * kDeg * 1.0 + 1e-6);  // |Δω| over 1 s ≤ ε_max · 1 s (+ the LVLH rate's turn)
+  EXPECT_GT(max_rate, 1 * kDeg);             // it did turn
 }
 
 }  // namespace
