@@ -88,5 +88,16 @@ TEST(FormationRun, FourDeputiesRunAsProcessesAndEqualTheReference) {
   }
 }
 
+// The attitude realised by each member's ADCS and wheels (guidance mode commanded).
+TEST(FormationRun, AdcsRealisedFormationEqualsTheReference) {
+  const std::string dir = temp_dir("formation-adcs");
+  const std::string scenario = kScenarios + "formation-adcs-340km.yaml";
+  const auto a = run_ok(scenario, dir + "/a", "600", {"--domain", "98", "--debug-publish-jitter-us", "200"});
+  ScenarioOverrides ov;
+  ov.duration_s = 600;
+  const auto single = run_single_process(load_scenario(scenario, ov), CouplingMode::kLockStep);
+  EXPECT_EQ(a["state_digest"].get<std::string>(), single.state_digest);
+}
+
 }  // namespace
 }  // namespace cs::test

@@ -160,5 +160,37 @@ TEST(FormationRun, FollowedAttitudeReachesTheCommandedPlateNormalWithinItsLimits
   EXPECT_GT(max_rate, 1 * kDeg);             // it did turn
 }
 
+// Realisation by the ADCS (formation-adcs-340km.yaml): a plate attitude 60 deg away is reached by the
+// wheels within the guidance's 1 deg/s^2, and the formation's first orbits are the same as with the
+// paper's assumed attitude (follow) to a small fraction: the wheels realise the commanded plates.
+TEST(FormationRun, AdcsRealisesThePlateCommandsAsTheFollowModeDoes) {
+  const Scenario sc = load_scenario(kSource + "/scenarios/formation-adcs-340km.yaml");
+  {
+    SatelliteModel m(sc, *sc.find("deputy"), sc.environment);
+    EnvironmentModels env(sc.environment);
+    const Vec3 n = plate_normal_lvlh(60 * kDeg, 30 * kDeg);
+    m.command_attitude(0.0, plate_attitude_in_lvlh(Quat::Identity(), Vec3::UnitY(), n));
+    double peak_momentum = 0;
+    for (int k = 0; k < 200; ++k) {
+      m.advance(env.sample(m.state(), m.t_s()), k + 1.0);
+      peak_momentum = std::max(peak_momentum, m.telemetry()->cluster_momentum_body_Nms.norm());
+    }
+    const Vec3 got = m.q_body_to_lvlh() * Vec3::UnitY();
+    std::printf("ADCS: 60 deg plate turn, error after 200 s %.3g deg, peak |H| %.3g N m s, mode %s\n",
+                std::acos(std::min(1.0, got.dot(n))) / kDeg, peak_momentum, m.telemetry()->mode.c_str());
+    EXPECT_LT(std::acos(std::min(1.0, got.dot(n))), 0.01 * kDeg);
+    EXPECT_LT(peak_momentum, 0.2);
+    EXPECT_EQ(m.telemetry()->mode, "4-wheel");
+  }
+  ScenarioOverrides o;
+  o.duration_s = 2 * 5472;
+  Scenario adcs = load_scenario(kSource + "/scenarios/formation-adcs-340km.yaml", o);
+  Scenario follow = load_scenario(kSource + "/scenarios/formation-linear-340km.yaml", o);
+  const Convergence a = run_and_measure(adcs), f = run_and_measure(follow);
+  std::printf("after 2 orbits: |e_r| %.6g m (ADCS) vs %.6g m (follow)\n", a.final_r_m, f.final_r_m);
+  EXPECT_NEAR(a.final_r_m, f.final_r_m, 0.01 * f.final_r_m);
+  EXPECT_NE(a.final_r_m, f.final_r_m);  // really another attitude history
+}
+
 }  // namespace
 }  // namespace cs
