@@ -269,6 +269,13 @@ int study_command(const StudyCommandOptions& o) {
         csv << s << ',' << rs.optimum->r_x << ',' << rs.optimum->r_yz << ',' << rs.optimum->stability_1_s
             << ',' << rs.optimum->peak_u1 << ',' << rs.optimum->peak_uyz << '\n';
     }
+    if (csv) {
+      csv.close();
+      run_python((fs::path(CS_ELLIPSOID_PLOT).parent_path() / "plot_sigma_sweep.py").string(),
+                 {(fs::path(o.out_dir) / "ellipsoid_sigma_sweep.csv").string(), "--out", o.out_dir, "--title",
+                  sc.name},
+                 "sigma-sweep plot");
+    }
   }
   if (chief_reference) {
     // The smaller region of chief-reference mode (reference_plate_allocation.h): Δf1 ∈ [−P − p(θ_c),
