@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "formation/scalar_search.h"
 #include "models/aero_plates.h"
 
 namespace cs {
@@ -28,86 +29,6 @@ constexpr int kGridIntervals = 96;        // samples of v(σ) per curve
 constexpr double kAngleTol_rad = 1e-16;   // absolute tolerance of the root finders (angles are O(1))
 constexpr double kGoldenTol_rad = 1e-11;  // extrema: v is flat there, the value is exact to ~1e-22
 constexpr double kTangentRel = 1e-12;     // |v − target| accepted at a breakpoint, relative to |ũ|
-
-// Brent's root finder (Numerical Recipes' zbrent) on [a, b] with fa = f(a), fb = f(b). Without a sign change
-// it returns the end with the smaller |f| (the ends of a curve are roots up to rounding).
-template <class F>
-double brent_root(const F& f, double a, double b, double fa, double fb) {
-  if (fa == 0) return a;
-  if (fb == 0) return b;
-  if ((fa > 0) == (fb > 0)) return std::abs(fa) < std::abs(fb) ? a : b;
-  double c = b, fc = fb, d = b - a, e = d;
-  for (int it = 0; it < 300; ++it) {
-    if ((fb > 0) == (fc > 0)) {
-      c = a;
-      fc = fa;
-      e = d = b - a;
-    }
-    if (std::abs(fc) < std::abs(fb)) {
-      a = b;
-      b = c;
-      c = a;
-      fa = fb;
-      fb = fc;
-      fc = fa;
-    }
-    const double tol1 = 2 * DBL_EPSILON * std::abs(b) + 0.5 * kAngleTol_rad;
-    const double xm = 0.5 * (c - b);
-    if (std::abs(xm) <= tol1 || fb == 0) return b;
-    if (std::abs(e) >= tol1 && std::abs(fa) > std::abs(fb)) {
-      const double s = fb / fa;
-      double p, q;
-      if (a == c) {
-        p = 2 * xm * s;
-        q = 1 - s;
-      } else {
-        const double qq = fa / fc, r = fb / fc;
-        p = s * (2 * xm * qq * (qq - r) - (b - a) * (r - 1));
-        q = (qq - 1) * (r - 1) * (s - 1);
-      }
-      if (p > 0) q = -q;
-      p = std::abs(p);
-      if (2 * p < std::min(3 * xm * q - std::abs(tol1 * q), std::abs(e * q))) {
-        e = d;
-        d = p / q;
-      } else {
-        d = xm;
-        e = d;
-      }
-    } else {
-      d = xm;
-      e = d;
-    }
-    a = b;
-    fa = fb;
-    b += std::abs(d) > tol1 ? d : std::copysign(tol1, xm);
-    fb = f(b);
-  }
-  return b;
-}
-
-// Golden-section search for the maximum of a unimodal f on [a, b].
-template <class F>
-double golden_argmax(const F& f, double a, double b) {
-  const double r = 0.5 * (std::sqrt(5.0) - 1);
-  double x1 = b - r * (b - a), x2 = a + r * (b - a), f1 = f(x1), f2 = f(x2);
-  while (b - a > kGoldenTol_rad) {
-    if (f1 < f2) {
-      a = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = a + r * (b - a);
-      f2 = f(x2);
-    } else {
-      b = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = b - r * (b - a);
-      f1 = f(x1);
-    }
-  }
-  return f1 < f2 ? x2 : x1;
-}
 
 double wrap_2pi(double phi) {
   double w = std::fmod(phi, kTwoPi);
@@ -138,7 +59,7 @@ class Curve {
   void angles(double sigma, double* theta_d, double* theta_c) const {
     const double lo = std::max(0.0, sigma - kHalfPi), hi = std::min(kHalfPi, sigma);
     auto h = [&](double t) { return q(sigma - t) - q(t) - a_; };
-    const double theta_l = brent_root(h, lo, hi, h(lo), h(hi));
+    const double theta_l = scalar_search::brent_root(h, lo, hi, h(lo), h(hi), kAngleTol_rad);
     const double theta_h = std::clamp(sigma - theta_l, 0.0, kHalfPi);
     *theta_d = deputy_low_ ? theta_l : theta_h;
     *theta_c = deputy_low_ ? theta_h : theta_l;
@@ -156,7 +77,7 @@ class Curve {
   double q(double theta) const { return -aero_p(theta, eps_, eta_); }
   double q_inverse(double value) const {
     auto f = [&](double t) { return q(t) - value; };
-    return brent_root(f, 0.0, kHalfPi, f(0.0), f(kHalfPi));
+    return scalar_search::brent_root(f, 0.0, kHalfPi, f(0.0), f(kHalfPi), kAngleTol_rad);
   }
 
   double eps_, eta_, a_ = 0;
@@ -184,7 +105,8 @@ std::vector<Breakpoint> monotone_breakpoints(const Curve& curve, Pair pair) {
     return out;
   }
   auto refine = [&](double a, double b, bool maximum) {
-    const double x = maximum ? golden_argmax(v, a, b) : golden_argmax([&](double t) { return -v(t); }, a, b);
+    const double x = maximum ? scalar_search::golden_argmax(v, a, b, kGoldenTol_rad)
+                             : scalar_search::golden_argmin(v, a, b, kGoldenTol_rad);
     out.push_back({x, v(x)});
   };
   // An extremum inside an end cell leaves no sign change of the slope on the grid: look for it there.
@@ -192,8 +114,8 @@ std::vector<Breakpoint> monotone_breakpoints(const Curve& curve, Pair pair) {
     const double a = s[i0], b = s[i0 + 1];
     for (bool maximum : {true, false}) {
       const double sign = maximum ? 1 : -1;
-      const double x =
-          maximum ? golden_argmax(v, a, b) : golden_argmax([&](double t) { return -v(t); }, a, b);
+      const double x = maximum ? scalar_search::golden_argmax(v, a, b, kGoldenTol_rad)
+                               : scalar_search::golden_argmin(v, a, b, kGoldenTol_rad);
       const double vx = v(x);
       if (x - a > 2 * kGoldenTol_rad && b - x > 2 * kGoldenTol_rad &&
           sign * vx > std::max(sign * val[i0], sign * val[i0 + 1]))
@@ -226,7 +148,8 @@ void find_roots(const Curve& curve, Pair pair, const std::vector<Breakpoint>& bp
     if (k + 1 == bps.size()) break;
     const double fn = bps[k + 1].v - target;
     if (std::abs(fk) > tol && std::abs(fn) > tol && (fk > 0) != (fn > 0))
-      roots->push_back({brent_root(f, bps[k].sigma, bps[k + 1].sigma, fk, fn), target});
+      roots->push_back(
+          {scalar_search::brent_root(f, bps[k].sigma, bps[k + 1].sigma, fk, fn, kAngleTol_rad), target});
   }
 }
 

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "formation/scalar_search.h"
 #include "models/aero_plates.h"
 
 namespace cs {
@@ -54,84 +55,6 @@ double dg(double theta, double eps, double eta) {
   return -(eta * (1 - eps) * (c * c - s * s) + 2 * eps * s * (2 * c * c - s * s));
 }
 
-// Brent's root finder (Numerical Recipes' zbrent) on [a, b] with fa = f(a), fb = f(b) of opposite signs.
-template <class F>
-double brent_root(const F& f, double a, double b, double fa, double fb) {
-  if (fa == 0) return a;
-  if (fb == 0) return b;
-  double c = b, fc = fb, d = b - a, e = d;
-  for (int it = 0; it < 300; ++it) {
-    if ((fb > 0) == (fc > 0)) {
-      c = a;
-      fc = fa;
-      e = d = b - a;
-    }
-    if (std::abs(fc) < std::abs(fb)) {
-      a = b;
-      b = c;
-      c = a;
-      fa = fb;
-      fb = fc;
-      fc = fa;
-    }
-    const double tol1 = 2 * DBL_EPSILON * std::abs(b) + 0.5 * kAngleTol_rad;
-    const double xm = 0.5 * (c - b);
-    if (std::abs(xm) <= tol1 || fb == 0) return b;
-    if (std::abs(e) >= tol1 && std::abs(fa) > std::abs(fb)) {
-      const double s = fb / fa;
-      double p, q;
-      if (a == c) {
-        p = 2 * xm * s;
-        q = 1 - s;
-      } else {
-        const double qq = fa / fc, r = fb / fc;
-        p = s * (2 * xm * qq * (qq - r) - (b - a) * (r - 1));
-        q = (qq - 1) * (r - 1) * (s - 1);
-      }
-      if (p > 0) q = -q;
-      p = std::abs(p);
-      if (2 * p < std::min(3 * xm * q - std::abs(tol1 * q), std::abs(e * q))) {
-        e = d;
-        d = p / q;
-      } else {
-        d = xm;
-        e = d;
-      }
-    } else {
-      d = xm;
-      e = d;
-    }
-    a = b;
-    fa = fb;
-    b += std::abs(d) > tol1 ? d : std::copysign(tol1, xm);
-    fb = f(b);
-  }
-  return b;
-}
-
-// Golden-section search for the minimum of f on [a, b].
-template <class F>
-double golden_argmin(const F& f, double a, double b) {
-  const double r = 0.5 * (std::sqrt(5.0) - 1);
-  double x1 = b - r * (b - a), x2 = a + r * (b - a), f1 = f(x1), f2 = f(x2);
-  while (b - a > kGoldenTol_rad) {
-    if (f1 > f2) {
-      a = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = a + r * (b - a);
-      f2 = f(x2);
-    } else {
-      b = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = b - r * (b - a);
-      f1 = f(x1);
-    }
-  }
-  return f1 > f2 ? x2 : x1;
-}
-
 // θ ∈ [0, π/2] minimising (p(θ) − t1)² + (|g(θ)| − rho)².
 double nearest_theta(double t1, double rho, double eps, double eta) {
   auto dist2 = [&](double th) {
@@ -161,12 +84,13 @@ double nearest_theta(double t1, double rho, double eps, double eta) {
     // The stationary point inside [a, b]: D' < 0 then > 0. Try each cell, then the pair.
     bool found = false;
     const double sa = half_slope(a), sm = half_slope(th[i]), sb = half_slope(b);
-    if (i > 0 && sa < 0 && sm > 0) consider(brent_root(half_slope, a, th[i], sa, sm)), found = true;
+    if (i > 0 && sa < 0 && sm > 0)
+      consider(scalar_search::brent_root(half_slope, a, th[i], sa, sm, kAngleTol_rad)), found = true;
     if (i < kScanIntervals && sm < 0 && sb > 0)
-      consider(brent_root(half_slope, th[i], b, sm, sb)), found = true;
+      consider(scalar_search::brent_root(half_slope, th[i], b, sm, sb, kAngleTol_rad)), found = true;
     // A minimum at an end with D' pointing inwards is the end itself (already a candidate).
     if (sm == 0 || (i == 0 && sm > 0) || (i == kScanIntervals && sm < 0)) found = true;
-    if (!found) consider(golden_argmin(dist2, a, b));
+    if (!found) consider(scalar_search::golden_argmin(dist2, a, b, kGoldenTol_rad));
   }
   return best;
 }
@@ -219,7 +143,7 @@ double centred_chief_reference_theta(double epsilon, double eta) {
   const double half = 0.5 * max_along_track_per_k(epsilon, eta);        // checks ε, η
   if (!(half > 0)) return 0.0;                                          // no drag at all: any θ
   auto f = [&](double th) { return aero_p(th, epsilon, eta) + half; };  // decreasing: + at 0, − at π/2
-  return brent_root(f, 0.0, kHalfPi, f(0.0), f(kHalfPi));
+  return scalar_search::brent_root(f, 0.0, kHalfPi, f(0.0), f(kHalfPi), kAngleTol_rad);
 }
 
 std::vector<PairMeridianSample> reachable_meridian_pair(double epsilon, double eta, int n) {
