@@ -118,7 +118,8 @@ class FunctionalTest(unittest.TestCase):
         self.assertAlmostEqual(res["deputies"]["deputy"]["J"], 5370.9, places=9)
         self.assertAlmostEqual(res["deputies"]["d2"]["J"], 20.0, places=12)
         self.assertAlmostEqual(res["J"], 5390.9, places=9)
-        self.assertEqual(res["samples"], 7)     # 4 + 3 rows after dropping the duplicate step
+        self.assertEqual(res["samples"], 6)     # 3 + 3 rows in [0, T]: the duplicate step and t = 30 s dropped
+        self.assertLess(res["max_e_r_m"], 1e3)  # the sample after T is not in the metrics either
 
     def test_missing_columns(self):
         with tempfile.TemporaryDirectory() as d:
@@ -148,9 +149,42 @@ class VerdictTest(unittest.TestCase):
         self.assertGreater(div["growth"], 1)
         self.assertEqual(dms.verdict(div["growth"], div["finite"]), "diverges")
 
-    def test_short_run_uses_final_over_initial(self):
-        m = self.metrics(-1e-4, PERIOD)
-        self.assertEqual(m["growth_basis"], "|e_r| final / initial (run shorter than 2 orbits)")
+    @staticmethod
+    def hcw(c, t, w):
+        """[AERO] eq. 2 and its derivative: the free HCW motion of constants c = (c1..c6), rows (x, y, z, vx, vy,
+        vz) at times t."""
+        c1, c2, c3, c4, c5, c6 = c
+        s, co = np.sin(w * t), np.cos(w * t)
+        return np.column_stack([-3 * c1 * w * t + 2 * c2 * co - 2 * c3 * s + c4, c5 * s + c6 * co,
+                                2 * c1 + c2 * s + c3 * co, -3 * c1 * w - 2 * c2 * w * s - 2 * c3 * w * co,
+                                c5 * w * co - c6 * w * s, c2 * w * co - c3 * w * s])
+
+    def test_hcw_extent(self):
+        w = 2 * math.pi / PERIOD
+        t = np.linspace(0, 1.5 * PERIOD, 200)
+        # The paper's manoeuvre: e(0) is the free motion of Δc = c - c~ = (0, 0, 100, 0, 10, 0) m: along-track
+        # semi-axis 2 c3 = 200 m and cross-track amplitude 10 m -> sqrt(200² + 10²) = 200.2498 m at any phase.
+        h = dms.hcw_extent(self.hcw((0, 0, 100, 0, 10, 0), t, w), w)
+        np.testing.assert_allclose(h, math.hypot(200, 10), rtol=1e-9)
+        # Any constants without drift: constant; c1 and c4 enter as drift per orbit 6 pi c1 and offset c4.
+        h = dms.hcw_extent(self.hcw((0, 30, -40, 7, 3, -2), t, w), w)
+        np.testing.assert_allclose(h, math.sqrt(4 * 2500 + 9 + 4 + 49), rtol=1e-9)
+        self.assertAlmostEqual(float(dms.hcw_extent(self.hcw((1, 0, 0, 0, 0, 0), np.zeros(1), w), w)[0]),
+                               6 * math.pi, places=9)
+
+    def test_short_run_uses_the_hcw_extent(self):
+        # A free HCW motion shrunk by exp(rate t): its extent is exp(rate t) times the free one (homogeneous), so
+        # growth = exp(rate T) whatever the phase at T, while |e_r|(T)/|e_r|(0) depends on the phase.
+        w = 2 * math.pi / PERIOD
+        rate, T = -1e-4, 0.8 * PERIOD
+        t = np.arange(0, T + 1e-9, 10.0)
+        e = self.hcw((0, 0, 100, 0, 10, 0), t, w) * np.exp(rate * t)[:, None]
+        m = dms.growth_metrics(t, e, PERIOD)
+        self.assertEqual(m["growth_basis"], "HCW extent final / initial (run shorter than 2 orbits)")
+        self.assertAlmostEqual(m["growth"], math.exp(rate * t[-1]), places=9)
+        self.assertAlmostEqual(m["initial_hcw_extent_m"], math.hypot(200, 10), places=6)
+        self.assertEqual(dms.verdict(m["growth"]), "converges")
+        m = dms.growth_metrics(t, e, None)       # no period: |e_r| final / initial
         self.assertAlmostEqual(m["growth"], m["final_e_r_m"] / m["initial_e_r_m"], places=12)
 
     def test_edges(self):

@@ -36,6 +36,8 @@
 #include "FailureRequestPubSubTypes.h"
 #include "ProcessStatus.h"
 #include "ProcessStatusPubSubTypes.h"
+#include "FormationTelemetry.h"
+#include "FormationTelemetryPubSubTypes.h"
 #include "RelativeState.h"
 #include "RelativeStatePubSubTypes.h"
 #include "RunControl.h"
@@ -404,14 +406,62 @@ TEST(CdrDecoder, RelativeStateWithTwoKeys) {
     r.t_s(value(v, 0));
     for (int k = 0; k < 3; ++k) r.r_lvlh_m()[k] = value(v, 1 + k);
     for (int k = 0; k < 3; ++k) r.v_lvlh_m_s()[k] = value(v, 4 + k);
+    for (int k = 0; k < 3; ++k) r.aero_accel_lvlh_m_s2()[k] = value(v, 7 + k);
     Expected e;
     e.s("chief_id", r.chief_id().to_string(), true)
         .s("deputy_id", r.deputy_id().to_string(), true)
         .u("step", IdlKind::kUInt64, r.step())
         .d("t_s", r.t_s())
         .dv("r_lvlh_m", r.r_lvlh_m())
-        .dv("v_lvlh_m_s", r.v_lvlh_m_s());
+        .dv("v_lvlh_m_s", r.v_lvlh_m_s())
+        .dv("aero_accel_lvlh_m_s2", r.aero_accel_lvlh_m_s2());
     check<constellation::RelativeStatePubSubType>("RelativeState.idl", "constellation::RelativeState", r, e);
+  }
+}
+
+TEST(CdrDecoder, FormationTelemetry) {
+  for (int v = 0; v < kVariants; ++v) {
+    SCOPED_TRACE(v);
+    constellation::FormationTelemetry f;
+    f.chief_id(text(std::size_t(v * 3 + 1) % 33, v));
+    f.deputy_id(text(std::size_t(v * 7 + 2) % 33, v + 2));
+    f.step(13ULL * v);
+    f.t_s(value(v, 0));
+    for (int k = 0; k < 3; ++k) {
+      f.r_measured_lvlh_m()[k] = value(v, 1 + k);
+      f.v_measured_lvlh_m_s()[k] = value(v, 4 + k);
+      f.r_desired_lvlh_m()[k] = value(v, 7 + k);
+      f.v_desired_lvlh_m_s()[k] = value(v, 10 + k);
+      f.u_commanded_m_s2()[k] = value(v, 13 + k);
+      f.u_allocated_m_s2()[k] = value(v, 16 + k);
+      f.delta_f_true_m_s2()[k] = value(v, 19 + k);
+    }
+    for (int k = 0; k < 6; ++k) f.deviation()[k] = value(v, 22 + k);
+    f.theta_deputy_rad(value(v, 28));
+    f.phi_deputy_rad(value(v, 29));
+    f.theta_chief_rad(value(v, 30));
+    f.phi_chief_rad(value(v, 31));
+    f.saturated(v % 2 == 0);
+    Expected e;
+    e.s("chief_id", f.chief_id().to_string(), true)
+        .s("deputy_id", f.deputy_id().to_string(), true)
+        .u("step", IdlKind::kUInt64, f.step())
+        .d("t_s", f.t_s())
+        .dv("r_measured_lvlh_m", f.r_measured_lvlh_m())
+        .dv("v_measured_lvlh_m_s", f.v_measured_lvlh_m_s())
+        .dv("r_desired_lvlh_m", f.r_desired_lvlh_m())
+        .dv("v_desired_lvlh_m_s", f.v_desired_lvlh_m_s())
+        .dv("deviation", f.deviation())
+        .dv("u_commanded_m_s2", f.u_commanded_m_s2())
+        .dv("u_allocated_m_s2", f.u_allocated_m_s2())
+        .dv("delta_f_true_m_s2", f.delta_f_true_m_s2())
+        .d("theta_deputy_rad", f.theta_deputy_rad())
+        .d("phi_deputy_rad", f.phi_deputy_rad())
+        .d("theta_chief_rad", f.theta_chief_rad())
+        .d("phi_chief_rad", f.phi_chief_rad())
+        .u("saturated", IdlKind::kBool, f.saturated() ? 1 : 0);
+    check<constellation::FormationTelemetryPubSubType>("FormationTelemetry.idl",
+                                                       "constellation::FormationTelemetry", f, e);
   }
 }
 
@@ -539,7 +589,8 @@ TEST(CdrDecoder, AttitudeCommand) {
     c.t_s(value(v, 0));
     for (int k = 0; k < 3; ++k) c.plate_normal_lvlh()[k] = value(v, 1 + k);
     for (int k = 0; k < 4; ++k) c.q_body_to_lvlh()[k] = value(v, 4 + k);
-    for (int k = 0; k < 3; ++k) c.u_commanded_m_s2()[k] = value(v, 8 + k);
+    c.theta_rad(value(v, 8));
+    c.phi_rad(value(v, 9));
     Expected e;
     e.s("target_sat_id", c.target_sat_id().to_string(), true)
         .s("source_sat_id", c.source_sat_id().to_string())
@@ -547,7 +598,8 @@ TEST(CdrDecoder, AttitudeCommand) {
         .d("t_s", c.t_s())
         .dv("plate_normal_lvlh", c.plate_normal_lvlh())
         .dv("q_body_to_lvlh", c.q_body_to_lvlh())
-        .dv("u_commanded_m_s2", c.u_commanded_m_s2());
+        .d("theta_rad", c.theta_rad())
+        .d("phi_rad", c.phi_rad());
     check<constellation::AttitudeCommandPubSubType>("AttitudeCommand.idl", "constellation::AttitudeCommand",
                                                     c, e);
   }
@@ -603,7 +655,8 @@ const std::set<std::string> kTypesWithDecodeTests = {
     "constellation::SatelliteState",  "constellation::RunControl",       "constellation::FailureCommand",
     "constellation::ProcessStatus",   "constellation::AdcsTelemetry",    "constellation::RelativeState",
     "constellation::Event",           "constellation::EnvironmentModel", "constellation::EnvironmentSample",
-    "constellation::AttitudeCommand", "constellation::FailureRequest",   "constellation::FailureDecision"};
+    "constellation::AttitudeCommand", "constellation::FailureRequest",   "constellation::FailureDecision",
+    "constellation::FormationTelemetry"};
 
 TEST(CdrDecoder, EveryIdlStructHasADecodeTest) {
   for (const auto& name : tested_structs()) EXPECT_TRUE(kTypesWithDecodeTests.count(name)) << name;
@@ -944,6 +997,21 @@ TEST(IdlFieldUnits, EveryIdlField) {
       {"name", ""},
       {"now", ""},
       {"omega_body_rad_s", "rad/s"},
+      {"aero_accel_lvlh_m_s2", "m/s^2"},
+      {"theta_rad", "rad"},
+      {"phi_rad", "rad"},
+      {"r_measured_lvlh_m", "m"},
+      {"v_measured_lvlh_m_s", "m/s"},
+      {"r_desired_lvlh_m", "m"},
+      {"v_desired_lvlh_m_s", "m/s"},
+      {"deviation", ""},  // e = x − x_d: m (0..2) and m/s (3..5), the IDL says so
+      {"u_allocated_m_s2", "m/s^2"},
+      {"delta_f_true_m_s2", "m/s^2"},
+      {"theta_deputy_rad", "rad"},
+      {"phi_deputy_rad", "rad"},
+      {"theta_chief_rad", "rad"},
+      {"phi_chief_rad", "rad"},
+      {"saturated", ""},
       {"phase", ""},
       {"plate_normal_lvlh", ""},
       {"q_body_to_eci", ""},

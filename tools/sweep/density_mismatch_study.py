@@ -40,8 +40,12 @@ What this script computes, per case (assumed density rho):
   - |e_r| = |deviation[0..2]|, |e_v| = |deviation[3..5]| (worst deputy): initial, final, and the peak of |e_r|
     over the first orbit [t0, t0 + P] and over the last orbit [t_end - P, t_end] (P = 2 pi sqrt(a^3/mu) of the
     chief's orbit, or --orbit-period).
-  - growth = peak |e_r| over the last orbit / peak over the first orbit (max over deputies); when the run is
-    shorter than two orbits, |e_r|(t_end) / |e_r|(t0) instead (growth_basis says which).
+  - growth = peak |e_r| over the last orbit / peak over the first orbit (max over deputies). When the run is
+    shorter than two orbits: the ratio final / initial of the phase-free HCW extent of e (hcw_extent(): the HCW
+    constants of the free motion through e, eq. 2-3, as along-track semi-axis, cross-track amplitude,
+    along-track offset and drift per orbit in metres; constant along a free motion) — |e_r| itself swings by x2
+    within an orbit (100 m at t = 0, 200 m a quarter orbit later in the paper's manoeuvre). growth_basis says
+    which. All metrics use the samples with t <= T.
   - Verdict (the criterion): "converges" if growth < 1, "diverges" if growth >= 1 or the deviation is not finite
     (the last orbit's error is no smaller than the first orbit's: the controller does not bring the deputy
     towards the reference). "failed" when the case did not run or has no telemetry (its error is in the table).
@@ -362,15 +366,38 @@ def lqr_functional(t, e, u, r_x, r_yz, t_end=None):
     return je + ju, je, ju
 
 
+def hcw_extent(e, omega):
+    """Phase-free size of deviations e (n,6) = (x, y, z, vx, vy, vz) in the chief's LVLH frame (x along track, y
+    orbit normal, z radial; [AERO] eq. 1-3): the HCW constants of the free motion through each e (eq. 3 with
+    t0 = the sample's time: c1 = 2z + vx/w, c2 = vz/w, c3 = -(2vx/w + 3z), c4 = x - 2vz/w, c5 = vy/w, c6 = y)
+    combined as sqrt((2 sqrt(c2² + c3²))² + c5² + c6² + c4² + (6 pi c1)²), m: the along-track semi-axis of the
+    in-plane ellipse, the cross-track amplitude, the along-track offset and the drift per orbit. It is constant
+    along a free HCW motion, so it compares deviations of any phase."""
+    e = np.atleast_2d(np.asarray(e, dtype=float))
+    x, y, z, vx, vy, vz = e.T
+    c1 = 2 * z + vx / omega
+    c2 = vz / omega
+    c3 = -(2 * vx / omega + 3 * z)
+    c4 = x - 2 * vz / omega
+    c5, c6 = vy / omega, y
+    return np.sqrt(4 * (c2 ** 2 + c3 ** 2) + c5 ** 2 + c6 ** 2 + c4 ** 2 + (6 * math.pi * c1) ** 2)
+
+
 def growth_metrics(t, e, period_s):
     """|e_r|, |e_v| metrics of one deputy: initial/final, peaks over the first and the last orbit, growth and its
     basis (see the module docstring)."""
     t = np.asarray(t, dtype=float)
-    er = np.linalg.norm(np.asarray(e)[:, :3], axis=1)
-    ev = np.linalg.norm(np.asarray(e)[:, 3:6], axis=1)
+    e = np.asarray(e, dtype=float)
+    er = np.linalg.norm(e[:, :3], axis=1)
+    ev = np.linalg.norm(e[:, 3:6], axis=1)
     res = {"initial_e_r_m": float(er[0]), "final_e_r_m": float(er[-1]), "initial_e_v_m_s": float(ev[0]),
            "final_e_v_m_s": float(ev[-1]), "max_e_r_m": float(np.max(er)), "t0_s": float(t[0]),
            "t_end_s": float(t[-1]), "finite": bool(np.all(np.isfinite(e)))}
+    if period_s:
+        h = hcw_extent(e[[0, -1]], 2 * math.pi / period_s)
+        res["initial_hcw_extent_m"], res["final_hcw_extent_m"] = float(h[0]), float(h[1])
+    else:
+        res["initial_hcw_extent_m"] = res["final_hcw_extent_m"] = None
     span = t[-1] - t[0]
     if period_s and span >= 2 * period_s:
         first = t <= t[0] + period_s
@@ -382,8 +409,12 @@ def growth_metrics(t, e, period_s):
     else:
         res["peak_e_r_first_orbit_m"] = None
         res["peak_e_r_last_orbit_m"] = None
-        res["growth"] = _ratio(res["final_e_r_m"], res["initial_e_r_m"])
-        res["growth_basis"] = "|e_r| final / initial (run shorter than 2 orbits)"
+        if period_s:
+            res["growth"] = _ratio(res["final_hcw_extent_m"], res["initial_hcw_extent_m"])
+            res["growth_basis"] = "HCW extent final / initial (run shorter than 2 orbits)"
+        else:
+            res["growth"] = _ratio(res["final_e_r_m"], res["initial_e_r_m"])
+            res["growth_basis"] = "|e_r| final / initial (run shorter than 2 orbits, no orbit period)"
     return res
 
 
@@ -424,9 +455,13 @@ def analyse_case(telemetry, params, t_end=None, period_s=None):
             continue
         j, je, ju = lqr_functional(d["t"], d["e"], d["u"], r_x, r_yz, T)
         ja, _, _ = lqr_functional(d["t"], d["e"], d["u_alloc"], r_x, r_yz, T)
-        g = growth_metrics(d["t"], d["e"], period)
-        g.update({"J": j, "J_state": je, "J_control": ju, "J_allocated": ja, "samples": int(len(d["t"]))})
-        s = d["saturated"][np.isfinite(d["saturated"])]
+        in_t = d["t"] <= T * (1 + 1e-12) + 1e-9 if T is not None else np.ones(len(d["t"]), dtype=bool)
+        if not in_t.any():
+            continue
+        g = growth_metrics(d["t"][in_t], d["e"][in_t], period)
+        g.update({"J": j, "J_state": je, "J_control": ju, "J_allocated": ja, "samples": int(in_t.sum())})
+        s = d["saturated"][in_t]
+        s = s[np.isfinite(s)]
         g["saturated_fraction"] = float(np.mean(s)) if len(s) else None
         sat.extend(s.tolist())
         res["deputies"][dep] = g
@@ -440,15 +475,17 @@ def analyse_case(telemetry, params, t_end=None, period_s=None):
     if worst is None:
         raise ValueError("no formation telemetry samples")
     for k in ("initial_e_r_m", "final_e_r_m", "final_e_v_m_s", "initial_e_v_m_s", "max_e_r_m",
-              "peak_e_r_first_orbit_m", "peak_e_r_last_orbit_m", "growth", "growth_basis", "t0_s", "t_end_s"):
+              "peak_e_r_first_orbit_m", "peak_e_r_last_orbit_m", "initial_hcw_extent_m", "final_hcw_extent_m",
+              "growth", "growth_basis", "t0_s", "t_end_s"):
         res[k] = worst[k]
     res["finite"] = all(g["finite"] for g in res["deputies"].values())
     res["saturated_fraction"] = float(np.mean(sat)) if sat else None
     res["T_s"] = T
     res["orbit_period_s"] = period
     res["verdict"] = verdict(res["growth"], res["finite"])
-    if T is not None and period and res["t_end_s"] < T - max(2 * (params.get("controller_period_s") or 10), 1):
-        res["incomplete"] = f"telemetry ends at t = {res['t_end_s']:g} s < T = {T:g} s"
+    t_end_min = min(g["t_end_s"] for g in res["deputies"].values())
+    if T is not None and t_end_min < T - max(2 * (params.get("controller_period_s") or 10), 1):
+        res["incomplete"] = f"telemetry ends at t = {t_end_min:g} s < T = {T:g} s"
     return res
 
 
@@ -686,7 +723,8 @@ def json_safe(x):
 TABLE_COLUMNS = ["assumed_density_kg_m3", "case", "status", "verdict", "J", "J_over_J0", "J_over_J_ref",
                  "J_state", "J_control", "J_allocated", "T_s", "t_end_s", "samples", "saturated_fraction",
                  "initial_e_r_m", "final_e_r_m", "final_e_v_m_s", "peak_e_r_first_orbit_m",
-                 "peak_e_r_last_orbit_m", "growth", "growth_basis", "run_s", "error"]
+                 "peak_e_r_last_orbit_m", "initial_hcw_extent_m", "final_hcw_extent_m", "growth", "growth_basis",
+                 "run_s", "error"]
 
 
 def fmt(x, spec=".4g"):
@@ -723,7 +761,7 @@ def write_tables(out, results, j0, threshold, args_text):
         f"LQR's commanded u), trapezoid rule over the controller steps, summed over the deputies. "
         f"J0 = {j0['description']}" + (f" = {j0['J']:.6g}." if j0.get("J") is not None else " (not available)."),
         "Verdict: converges iff growth < 1 (growth = peak |e_r| over the last orbit / over the first orbit; "
-        "|e_r|(T)/|e_r|(0) for runs shorter than two orbits).",
+        "for runs shorter than two orbits the final / initial phase-free HCW extent of e).",
         "",
         "| assumed ρ (kg/m³) | verdict | J | J/J0 | J/J_ref | final \\|e_r\\| (m) | final \\|e_v\\| (m/s) | "
         "peak \\|e_r\\| 1st orbit (m) | peak \\|e_r\\| last orbit (m) | growth | saturated | run (s) |",
@@ -801,7 +839,7 @@ def plot_ratio(out, results, reference, threshold, j0, title):
     return path
 
 
-def plot_deviations(out, telemetry_of, results, title):
+def plot_deviations(out, telemetry_of, results, title, t_end=None):
     fig, ax = plt.subplots(figsize=(11, 5.5))
     cmap = plt.get_cmap("viridis")
     ok = [r for r in results if r["status"] == "ok" and r["case"] in telemetry_of]
@@ -816,9 +854,10 @@ def plot_deviations(out, telemetry_of, results, title):
                          ls="-" if r["verdict"] == "converges" else ":")
         for j, dep in enumerate(sorted(tel)):
             d = tel[dep]
-            er = np.linalg.norm(d["e"][:, :3], axis=1)
+            m = d["t"] <= t_end * (1 + 1e-12) + 1e-9 if t_end is not None else np.ones(len(d["t"]), dtype=bool)
+            er = np.linalg.norm(d["e"][m, :3], axis=1)
             lab = f"{r['case']} ({r['verdict']})" if j == 0 else None
-            ax.semilogy(d["t"] / 3600.0, np.maximum(er, 1e-6), label=lab, **style)
+            ax.semilogy(d["t"][m] / 3600.0, np.maximum(er, 1e-6), label=lab, **style)
     ax.set_xlabel("t (h)")
     ax.set_ylabel("|e_r| = |r − r_d| (m, log; dotted = diverges)")
     ax.set_title(title, fontsize=10)
@@ -1077,7 +1116,8 @@ def main(argv=None):
     write_tables(out, results, j0, threshold, args_text)
     figs = [plot_ratio(out, results, args.reference, threshold, j0, title),
             plot_deviations(out, telemetry_of, results,
-                            f"{os.path.basename(args.scenario)}: |e_r|(t) per assumed density ([AERO] Fig. 22)")]
+                            f"{os.path.basename(args.scenario)}: |e_r|(t) per assumed density ([AERO] Fig. 22)",
+                            duration)]
     wall = time.monotonic() - t_start
     summary = {
         "scenario": os.path.abspath(args.scenario), "linear_scenario": os.path.abspath(args.linear)
@@ -1091,7 +1131,7 @@ def main(argv=None):
                  "steps; summed over the deputies. J_allocated: the same with u_allocated_m_s2.",
             "J0": j0["description"],
             "growth": "peak |e_r| over the last orbit / over the first orbit (max over deputies); "
-                      "|e_r|(T)/|e_r|(0) for runs shorter than two orbits",
+                      "the final / initial HCW extent of e (hcw_extent) for runs shorter than two orbits",
             "verdict": "converges iff growth < 1 and the deviation is finite; else diverges",
             "threshold": "between the highest diverging and the lowest converging density above it; "
                          "log(growth) interpolated linearly in log(rho) to growth = 1 (else the geometric mean)"},
@@ -1112,6 +1152,10 @@ def main(argv=None):
             print(f"  {r['case']:>8}: FAILED ({r['error']})")
     if not args.analyse_only:
         print(f"wall time: {wall:.1f} s (runs + exports {t_runs:.1f} s)")
+    short = [r["case"] for r in results if r["status"] == "ok" and "shorter" in str(r.get("growth_basis"))]
+    if short:
+        print(f"note: {', '.join(short)}: shorter than two orbits, judged by the HCW extent of e (final / initial)"
+              " rather than the orbit peaks of |e_r|")
     if threshold.get("note"):
         print(f"note: {threshold['note']}")
     print(threshold["message"])
