@@ -6,7 +6,8 @@
 # peak to peak ([AERO] Fig. 17). `constellation run scenarios/aero-full-340km.yaml --plot` shows both
 # (report/density.png against the 1e-11 line, report/altitude.png).
 #
-# No control yet (formation control is a later issue): both satellites hold their attitude.
+# No control: both satellites hold their attitude. formation-full-340km.yaml is this case with the formation
+# controller ([AERO] §3.3).
 # Every key is described in docs/scenario-reference.md.
 
 name: aero-full-340km

@@ -2,8 +2,8 @@
 # dimensions"): two TabletSat-Aurora-like microsatellites on a near-circular 340 km orbit, the deputy placed on a
 # closed relative orbit by HCW constants. See MODELS.md §3, §4 and §7 for the models and the paper's numbers.
 #
-# No control yet: both satellites hold a fixed attitude, so the pair follows its free relative motion.
-# The LQR formation controller (MODELS.md §5-7) arrives in a later issue; it will steer the deputy from
+# No control: both satellites hold a fixed attitude, so the pair follows its free relative motion.
+# formation-linear-340km.yaml adds the LQR formation controller (MODELS.md §5-7), which steers the deputy from
 # c = (0, 0, 200, 0, 20, 0) m to the reference c~ = (0, 0, 100, 0, 10, 0) m of [AERO] eq. 21 -> 22.
 #
 # Every key is described in docs/scenario-reference.md.
