@@ -18,7 +18,8 @@ add_executable(constellation constellation/main.cpp constellation/run_command.cp
                              constellation/recording_commands.cpp constellation/replay_command.cpp
                              constellation/plot_command.cpp constellation/inject_command.cpp constellation/run_finder.cpp
                              constellation/schedule_command.cpp constellation/sweep_command.cpp
-                             constellation/study_command.cpp constellation/density_study_command.cpp)
+                             constellation/study_command.cpp constellation/density_study_command.cpp
+                             constellation/python_tool.cpp)
 target_link_libraries(constellation PRIVATE cs_dds cs_recording cs_formation nlohmann_json::nlohmann_json)
 target_compile_definitions(constellation PRIVATE CS_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/plot_run.py"
                                                  CS_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/tools/sweep/wheel_failure_sweep.py"

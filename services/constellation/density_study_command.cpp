@@ -5,8 +5,6 @@
 // tools/sweep/density_mismatch_study.py (Debian's numpy/matplotlib through /usr/bin/python3); this command
 // finds the script and hands it this executable. `density` is a sibling of `study ellipsoid`
 // (study_command.cpp): it is added to the existing `study` subcommand.
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <csignal>
 #include <cstdio>
@@ -18,24 +16,12 @@
 #include <vector>
 
 #include "commands.h"
+#include "python_tool.h"
 
 namespace cs {
 namespace fs = std::filesystem;
 
 namespace {
-
-// $CS_DENSITY_STUDY_SCRIPT, else beside the installed executable, else in the source tree.
-std::string density_study_script() {
-  if (const char* env = std::getenv("CS_DENSITY_STUDY_SCRIPT")) return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed =
-        exe.parent_path().parent_path() / "share/constellation/density_mismatch_study.py";
-    if (fs::exists(installed)) return installed.string();
-  }
-  return CS_DENSITY_STUDY_SCRIPT;
-}
 
 std::string number(double x) {
   std::ostringstream s;
@@ -95,16 +81,15 @@ bool density_study_requested(const DensityStudyCommandOptions& o) {
 }
 
 int density_study_command(const DensityStudyCommandOptions& o) {
-  const std::string script = density_study_script();
+  const std::string script =
+      find_python_tool("CS_DENSITY_STUDY_SCRIPT", "density_mismatch_study.py", CS_DENSITY_STUDY_SCRIPT);
   if (!fs::exists(script)) {
     std::cerr << "constellation: the density study script " << script << " is missing" << std::endl;
     return 1;
   }
   std::error_code ec;
   const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
-  std::vector<std::string> args{"/usr/bin/python3",
-                                script,
-                                o.scenario,
+  std::vector<std::string> args{o.scenario,
                                 "--out",
                                 o.out_dir,
                                 "--jobs",
@@ -121,24 +106,7 @@ int density_study_command(const DensityStudyCommandOptions& o) {
   if (o.stall_timeout_s) args.insert(args.end(), {"--stall-timeout", number(*o.stall_timeout_s)});
   if (o.delete_recordings) args.emplace_back("--delete-recordings");
   if (o.analyse_only) args.emplace_back("--analyse-only");
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    // main() blocked SIGINT/SIGTERM/SIGHUP for its own threads; the script must get Ctrl-C (it stops its
-    // runs).
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    std::perror("constellation: cannot run /usr/bin/python3");
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  return run_python_tool(script, args);
 }
 
 }  // namespace cs

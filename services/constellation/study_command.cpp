@@ -5,8 +5,6 @@
 // control region of the plate allocation (pair mode and chief-reference mode, control_region.csv/png). The
 // last line is the optimum:
 //   optimum r_x=<n> r_yz=<n> stability=<n> peak_u1=<n> peak_uyz=<n>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -22,6 +20,7 @@
 #include "formation/plate_allocation.h"
 #include "formation/reference_plate_allocation.h"
 #include "models/aero_plates.h"
+#include "python_tool.h"
 #include "scenario/scenario_loader.h"
 
 namespace cs {
@@ -32,23 +31,9 @@ namespace {
 // Runs /usr/bin/python3 SCRIPT ARGS... and waits; false (with a message) if it fails — the plots are optional
 // (Debian's matplotlib may be missing).
 bool run_python(const std::string& script, const std::vector<std::string>& args, const char* what) {
-  std::vector<std::string> all{"/usr/bin/python3", script};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::fprintf(stderr, "constellation: the %s failed (%s)\n", what, script.c_str());
-    return false;
-  }
-  return true;
+  if (run_python_tool(script, args) == 0) return true;
+  std::fprintf(stderr, "constellation: the %s failed (%s)\n", what, script.c_str());
+  return false;
 }
 
 // control_region.csv: the pair-mode region's boundaries and the chief-reference loops in the meridian plane

@@ -3,9 +3,6 @@
 // parallel `constellation run` processes, then the tables and plots of docs/adcs-results.md. The work is done
 // by tools/sweep/wheel_failure_sweep.py (Debian's numpy/matplotlib through /usr/bin/python3); this command
 // finds the script and hands it this executable.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -13,25 +10,10 @@
 #include <vector>
 
 #include "commands.h"
+#include "python_tool.h"
 
 namespace cs {
 namespace fs = std::filesystem;
-
-namespace {
-
-// $CS_SWEEP_SCRIPT, else beside the installed executable, else in the source tree.
-std::string sweep_script() {
-  if (const char* env = std::getenv("CS_SWEEP_SCRIPT")) return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share/constellation/wheel_failure_sweep.py";
-    if (fs::exists(installed)) return installed.string();
-  }
-  return CS_SWEEP_SCRIPT;
-}
-
-}  // namespace
 
 void add_sweep_command(CLI::App& app, SweepCommandOptions& o) {
   CLI::App* c = app.add_subcommand(
@@ -53,16 +35,14 @@ void add_sweep_command(CLI::App& app, SweepCommandOptions& o) {
 }
 
 int sweep_command(const SweepCommandOptions& o) {
-  const std::string script = sweep_script();
+  const std::string script = find_python_tool("CS_SWEEP_SCRIPT", "wheel_failure_sweep.py", CS_SWEEP_SCRIPT);
   if (!fs::exists(script)) {
     std::cerr << "constellation: the sweep script " << script << " is missing" << std::endl;
     return 1;
   }
   std::error_code ec;
   const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
-  std::vector<std::string> args{"/usr/bin/python3",
-                                script,
-                                o.scenario,
+  std::vector<std::string> args{o.scenario,
                                 "--out",
                                 o.out_dir,
                                 "--jobs",
@@ -75,18 +55,7 @@ int sweep_command(const SweepCommandOptions& o) {
                                 std::to_string(o.domain_base)};
   if (!ec) args.insert(args.end(), {"--constellation", self});
   if (!o.cases.empty()) args.insert(args.end(), {"--cases", o.cases});
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    std::perror("constellation: cannot run /usr/bin/python3");
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  return run_python_tool(script, args);
 }
 
 }  // namespace cs
