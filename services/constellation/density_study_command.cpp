@@ -9,8 +9,6 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -19,7 +17,6 @@
 #include "python_tool.h"
 
 namespace cs {
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -81,14 +78,10 @@ bool density_study_requested(const DensityStudyCommandOptions& o) {
 }
 
 int density_study_command(const DensityStudyCommandOptions& o) {
-  const std::string script =
-      find_python_tool("CS_DENSITY_STUDY_SCRIPT", "density_mismatch_study.py", CS_DENSITY_STUDY_SCRIPT);
-  if (!fs::exists(script)) {
-    std::cerr << "constellation: the density study script " << script << " is missing" << std::endl;
-    return 1;
-  }
-  std::error_code ec;
-  const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
+  const std::optional<std::string> script = require_python_tool(
+      "CS_DENSITY_STUDY_SCRIPT", "density_mismatch_study.py", CS_DENSITY_STUDY_SCRIPT, "density study");
+  if (!script) return 1;
+  const std::string self = this_executable();
   std::vector<std::string> args{o.scenario,
                                 "--out",
                                 o.out_dir,
@@ -96,7 +89,7 @@ int density_study_command(const DensityStudyCommandOptions& o) {
                                 std::to_string(o.jobs),
                                 "--domain-base",
                                 std::to_string(o.domain_base)};
-  if (!ec) args.insert(args.end(), {"--constellation", self});
+  if (!self.empty()) args.insert(args.end(), {"--constellation", self});
   if (!o.densities.empty()) args.insert(args.end(), {"--densities", o.densities});
   if (o.duration_s) args.insert(args.end(), {"--duration", number(*o.duration_s)});
   if (o.reference_kg_m3) args.insert(args.end(), {"--reference", number(*o.reference_kg_m3)});
@@ -106,7 +99,7 @@ int density_study_command(const DensityStudyCommandOptions& o) {
   if (o.stall_timeout_s) args.insert(args.end(), {"--stall-timeout", number(*o.stall_timeout_s)});
   if (o.delete_recordings) args.emplace_back("--delete-recordings");
   if (o.analyse_only) args.emplace_back("--analyse-only");
-  return run_python_tool(script, args);
+  return run_python_tool(*script, args);
 }
 
 }  // namespace cs

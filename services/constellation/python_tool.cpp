@@ -24,6 +24,20 @@ std::string find_python_tool(const char* env_var, const std::string& file_name,
   return source_path;
 }
 
+std::optional<std::string> require_python_tool(const char* env_var, const std::string& file_name,
+                                               const std::string& source_path, const std::string& what) {
+  std::string script = find_python_tool(env_var, file_name, source_path);
+  if (fs::exists(script)) return script;
+  std::fprintf(stderr, "constellation: the %s script %s is missing\n", what.c_str(), script.c_str());
+  return std::nullopt;
+}
+
+std::string this_executable() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : exe.string();
+}
+
 int run_python_tool(const std::string& script, const std::vector<std::string>& args) {
   std::vector<std::string> all{"/usr/bin/python3", script};
   all.insert(all.end(), args.begin(), args.end());

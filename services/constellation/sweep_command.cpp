@@ -4,8 +4,6 @@
 // by tools/sweep/wheel_failure_sweep.py (Debian's numpy/matplotlib through /usr/bin/python3); this command
 // finds the script and hands it this executable.
 #include <cstdlib>
-#include <filesystem>
-#include <iostream>
 #include <string>
 #include <vector>
 
@@ -13,7 +11,6 @@
 #include "python_tool.h"
 
 namespace cs {
-namespace fs = std::filesystem;
 
 void add_sweep_command(CLI::App& app, SweepCommandOptions& o) {
   CLI::App* c = app.add_subcommand(
@@ -35,13 +32,10 @@ void add_sweep_command(CLI::App& app, SweepCommandOptions& o) {
 }
 
 int sweep_command(const SweepCommandOptions& o) {
-  const std::string script = find_python_tool("CS_SWEEP_SCRIPT", "wheel_failure_sweep.py", CS_SWEEP_SCRIPT);
-  if (!fs::exists(script)) {
-    std::cerr << "constellation: the sweep script " << script << " is missing" << std::endl;
-    return 1;
-  }
-  std::error_code ec;
-  const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
+  const std::optional<std::string> script =
+      require_python_tool("CS_SWEEP_SCRIPT", "wheel_failure_sweep.py", CS_SWEEP_SCRIPT, "sweep");
+  if (!script) return 1;
+  const std::string self = this_executable();
   std::vector<std::string> args{o.scenario,
                                 "--out",
                                 o.out_dir,
@@ -53,9 +47,9 @@ int sweep_command(const SweepCommandOptions& o) {
                                 o.mode,
                                 "--domain-base",
                                 std::to_string(o.domain_base)};
-  if (!ec) args.insert(args.end(), {"--constellation", self});
+  if (!self.empty()) args.insert(args.end(), {"--constellation", self});
   if (!o.cases.empty()) args.insert(args.end(), {"--cases", o.cases});
-  return run_python_tool(script, args);
+  return run_python_tool(*script, args);
 }
 
 }  // namespace cs
