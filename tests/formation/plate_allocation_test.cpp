@@ -3,6 +3,7 @@
 // feasible region, the two-solution choice against brute force, both saturation branches, ũ = 0, the paper's
 // numbers.
 #include "formation/plate_allocation.h"
+#include "plate_command_expectations.h"
 
 #include <gtest/gtest.h>
 
@@ -21,17 +22,6 @@ constexpr double kDeg = M_PI / 180;
 
 double rel_err(const Vec3& realised, const Vec3& wanted) {
   return (realised - wanted).norm() / wanted.norm();
-}
-
-void expect_angles_in_range(const PlateCommand& c) {
-  for (double th : {c.theta_deputy_rad, c.theta_chief_rad}) {
-    EXPECT_GE(th, 0.0);
-    EXPECT_LE(th, M_PI / 2);
-  }
-  for (double phi : {c.phi_deputy_rad, c.phi_chief_rad}) {
-    EXPECT_GE(phi, 0.0);
-    EXPECT_LT(phi, 2 * M_PI);
-  }
 }
 
 bool same_side(const PlateCommand& c) { return std::abs(c.phi_deputy_rad - c.phi_chief_rad) < 1e-12; }

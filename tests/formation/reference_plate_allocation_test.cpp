@@ -3,6 +3,7 @@
 // φ) and dense 1-D in the meridian), the edge-on chief, ũ = 0, t_yz = 0, the region helpers, input
 // validation.
 #include "formation/reference_plate_allocation.h"
+#include "plate_command_expectations.h"
 
 #include <gtest/gtest.h>
 
@@ -33,17 +34,6 @@ double dp(double theta) {
 double dr(double theta) {
   const double h = 1e-6;
   return -(aero_g(theta + h, kEps, kEta) - aero_g(theta - h, kEps, kEta)) / (2 * h);
-}
-
-void expect_angles_in_range(const PlateCommand& c) {
-  for (double th : {c.theta_deputy_rad, c.theta_chief_rad}) {
-    EXPECT_GE(th, 0.0);
-    EXPECT_LE(th, M_PI / 2);
-  }
-  for (double phi : {c.phi_deputy_rad, c.phi_chief_rad}) {
-    EXPECT_GE(phi, 0.0);
-    EXPECT_LT(phi, 2 * M_PI);
-  }
 }
 
 // Brute force over a (θ, φ) grid of the deputy's plate: min |f_d − f_c − ũ|. Independent of the meridian
