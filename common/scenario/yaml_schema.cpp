@@ -86,6 +86,10 @@ std::optional<std::string> closest(const std::string& word, const std::vector<st
   std::optional<std::string> best;
   std::size_t best_d = max_distance + 1;
   for (const auto& o : options) {
+    // The distance is at least the difference in length: skip the O(|word| |o|) table (a megabyte of
+    // hostile text would take seconds and gigabytes) when it cannot be within max_distance.
+    const std::size_t shorter = std::min(word.size(), o.size());
+    if (std::max(word.size(), o.size()) - shorter > max_distance) continue;
     const std::size_t d = edit_distance(word, o);
     if (d < best_d) {
       best_d = d;

@@ -81,7 +81,10 @@ FailureSchedule::FailureSchedule(const Scenario& sc, bool batch)
 }
 
 void FailureSchedule::mark_granted_through(std::uint64_t last_step) {
-  first_ungranted_ = std::max(first_ungranted_, last_step + 1);
+  // Saturating: granting through the last representable step grants everything (last_step + 1 would wrap to
+  // 0, leave first_ungranted_ where it was and let requests in at steps already granted).
+  const bool last = last_step == std::numeric_limits<std::uint64_t>::max();
+  first_ungranted_ = std::max(first_ungranted_, last ? last_step : last_step + 1);
 }
 
 std::size_t FailureSchedule::count_at(std::uint64_t step) const {
