@@ -15,6 +15,7 @@
 #include "SatelliteStatePubSubTypes.h"
 #include "dds/message_conversions.h"
 #include "dds/qos_profiles.h"
+#include "dds/sample_checks.h"
 #include "dds/service_node.h"
 #include "dds/topic_names.h"
 #include "models/environment_models.h"
@@ -73,8 +74,21 @@ class EnvironmentService : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&st, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      auto it = sample_writers_.find(st.sat_id().to_string());
-      if (it == sample_writers_.end()) continue;
+      const std::string sat = st.sat_id().to_string();
+      auto it = sample_writers_.find(sat);
+      if (it == sample_writers_.end()) {
+        node_.reject_sample(dds::kSatelliteStateTopic, "unknown satellite \"" + sat + "\"", st.step(), st.t_s());
+        continue;
+      }
+      // Each satellite's own states, each step once and in order, finite: anything else would change what
+      // the satellite is sent (a duplicate or a forged state answered) or crash the models (NaN position).
+      std::string why = dds::wrong_sender(node_.sender_of(info), dds::satellite_process_name(sat));
+      if (why.empty()) why = dds::non_finite_field(st);
+      if (why.empty()) why = steps_[sat].accept(st.step());  // advances only for a sample that is used
+      if (!why.empty()) {
+        node_.reject_sample(dds::kSatelliteStateTopic, sat + ": " + why, st.step(), st.t_s());
+        continue;
+      }
       if (st.step() >= sc_.steps()) continue;  // the final state needs no sample
       StateVector s{dds::to_vec3(st.r_eci_m()), dds::to_vec3(st.v_eci_m_s())};
       const EnvironmentSampleData data = models_.sample(s, st.t_s());
@@ -148,6 +162,7 @@ class EnvironmentService : public fdds::DataReaderListener {
   dds::ServiceNode node_;
   fdds::DataWriter* model_writer_ = nullptr;
   std::map<std::string, fdds::DataWriter*> sample_writers_;
+  std::map<std::string, dds::StepSequence> steps_;  // per satellite: the next state expected
   fdds::DataReader* state_reader_ = nullptr;
   fdds::WaitSet waitset_;
   fdds::StatusCondition* rc_cond_ = nullptr;

@@ -9,6 +9,7 @@
 #include "SatelliteStatePubSubTypes.h"
 #include "dds/message_conversions.h"
 #include "dds/qos_profiles.h"
+#include "dds/sample_checks.h"
 #include "dds/topic_names.h"
 #include "math/frames.h"
 
@@ -30,9 +31,10 @@ int matched_writers(fdds::DataReader* r) {
 }
 }  // namespace
 
-FormationLink::FormationLink(const Scenario& sc, const SatelliteSpec& self, dds::RunParticipant& d,
+FormationLink::FormationLink(const Scenario& sc, const SatelliteSpec& self, dds::ServiceNode& node,
                              fdds::DataReaderListener* listener)
-    : sc_(sc), self_id_(self.id) {
+    : sc_(sc), node_(node), self_id_(self.id) {
+  dds::RunParticipant& d = node.dds();
   if (!sc.formation) return;
   const FormationSpec& f = *sc.formation;
   chief_id_ = f.chief;
@@ -97,23 +99,45 @@ std::vector<fdds::DataWriter*> FormationLink::writers() const {
 void FormationLink::drain(fdds::DataReader* reader) {
   if (!reader) return;
   fdds::SampleInfo info;
+  // Only the owner's samples, finite, for a step not yet used: anything else is rejected with an event.
+  auto rejected = [&](const char* topic, std::string why, std::uint64_t step, double t_s) {
+    if (why.empty()) return false;
+    node_.reject_sample(topic, why, step, t_s);
+    return true;
+  };
   if (reader == chief_state_reader_) {
     constellation::SatelliteState s;
     while (chief_state_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || s.sat_id().to_string() != chief_id_ || s.step() % period_steps_ != 0) continue;
+      std::string why = dds::wrong_sender(node_.sender_of(info), dds::satellite_process_name(chief_id_));
+      if (why.empty()) why = dds::non_finite_field(s);
+      if (why.empty() && chief_states_.count(s.step())) why = "a second chief state for this step";
+      if (rejected(dds::kSatelliteStateTopic, why, s.step(), s.t_s())) continue;
       chief_states_[s.step()] = StateVector{vec3(s.r_eci_m()), vec3(s.v_eci_m_s())};
     }
   } else if (reader == command_reader_) {
     constellation::AttitudeCommand c;
     while (command_reader_->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && c.target_sat_id().to_string() == self_id_) commands_[c.step()] = c;
+      if (!info.valid_data || c.target_sat_id().to_string() != self_id_) continue;
+      std::string why = dds::wrong_sender(node_.sender_of(info), dds::satellite_process_name(chief_id_));
+      if (why.empty()) why = dds::non_finite_field(c);
+      if (why.empty() && commands_.count(c.step())) why = "a second command for this step";
+      if (rejected(dds::kAttitudeCommandTopic, why, c.step(), c.t_s())) continue;
+      commands_[c.step()] = c;
     }
   } else if (reader == relative_reader_) {
     constellation::RelativeState r;
     while (relative_reader_->take_next_sample(&r, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || r.chief_id().to_string() != self_id_) continue;
       const std::string dep = r.deputy_id().to_string();
-      if (std::find(deputy_ids_.begin(), deputy_ids_.end(), dep) == deputy_ids_.end()) continue;
+      std::string why;
+      if (std::find(deputy_ids_.begin(), deputy_ids_.end(), dep) == deputy_ids_.end()) {
+        why = "unknown deputy \"" + dep + "\"";
+      }
+      if (why.empty()) why = dds::wrong_sender(node_.sender_of(info), dds::satellite_process_name(dep));
+      if (why.empty()) why = dds::non_finite_field(r);
+      if (why.empty() && relatives_[r.step()].count(dep)) why = "a second relative state for this step";
+      if (rejected(dds::kRelativeStateTopic, why, r.step(), r.t_s())) continue;
       relatives_[r.step()][dep] = r;
     }
   }

@@ -18,6 +18,7 @@
 #include "AttitudeCommand.h"
 #include "RelativeState.h"
 #include "dds/run_participant.h"
+#include "dds/service_node.h"
 #include "formation/formation_commander.h"
 #include "formation/relative_navigation.h"
 #include "scenario/scenario.h"
@@ -28,7 +29,7 @@ namespace cs {
 class FormationLink {
  public:
   // Creates the readers and writers of the satellite's role (none when it is not a formation member).
-  FormationLink(const Scenario& sc, const SatelliteSpec& self, dds::RunParticipant& d,
+  FormationLink(const Scenario& sc, const SatelliteSpec& self, dds::ServiceNode& node,
                 eprosima::fastdds::dds::DataReaderListener* listener);
 
   bool member() const { return is_chief_ || is_deputy_; }
@@ -54,6 +55,7 @@ class FormationLink {
   bool chief_step(std::uint64_t k, SatelliteModel& model, const EnvironmentSampleData& sample_k);
 
   const Scenario& sc_;
+  dds::ServiceNode& node_;  // who sent a sample; rejections
   std::string self_id_, chief_id_;
   std::vector<std::string> deputy_ids_;
   bool is_chief_ = false, is_deputy_ = false;

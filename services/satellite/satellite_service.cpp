@@ -19,6 +19,7 @@
 #include "SatelliteStatePubSubTypes.h"
 #include "dds/message_conversions.h"
 #include "dds/qos_profiles.h"
+#include "dds/sample_checks.h"
 #include "dds/service_node.h"
 #include "dds/topic_names.h"
 #include "digest/state_digest.h"
@@ -72,7 +73,7 @@ class SatelliteService : public fdds::DataReaderListener {
     sample_reader_ =
         d.reader(d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
                  dds::stream_reader_qos(1), dds::satellite_partition(o.run_id, o.sat_id), this);
-    formation_ = std::make_unique<FormationLink>(sc, spec_, d, this);
+    formation_ = std::make_unique<FormationLink>(sc, spec_, node_, this);
     model_reader_ = d.reader(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
                              dds::latched_reader_qos(false, 1));
     waitset_.attach_condition(node_.wake());
@@ -165,7 +166,20 @@ class SatelliteService : public fdds::DataReaderListener {
     constellation::EnvironmentSample s;
     fdds::SampleInfo info;
     while (sample_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) samples_[s.step()] = s;
+      if (!info.valid_data) continue;
+      // The environment's sample for this satellite, once per step not yet integrated, finite: a forged or
+      // repeated one would change the physics, a NaN would poison the state.
+      std::string why = dds::wrong_sender(node_.sender_of(info), "environment");
+      if (why.empty() && s.sat_id().to_string() != spec_.id) why = "for satellite \"" + s.sat_id().to_string() + "\"";
+      if (why.empty() && s.step() < k_) why = "step " + std::to_string(s.step()) + " already integrated";
+      if (why.empty() && s.step() >= sc_.steps()) why = "step " + std::to_string(s.step()) + " past the end";
+      if (why.empty() && samples_.count(s.step())) why = "a second sample for step " + std::to_string(s.step());
+      if (why.empty()) why = dds::non_finite_field(s);
+      if (why.empty()) {
+        samples_[s.step()] = s;
+      } else {
+        node_.reject_sample(dds::kEnvironmentSampleTopic, why, s.step(), s.t_s());
+      }
     }
   }
 
@@ -173,7 +187,12 @@ class SatelliteService : public fdds::DataReaderListener {
     constellation::EnvironmentModel m;
     fdds::SampleInfo info;
     while (model_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && m.run_id().to_string() == node_.run_id()) {
+      if (!info.valid_data || m.run_id().to_string() != node_.run_id()) continue;
+      if (const std::string why = dds::wrong_sender(node_.sender_of(info), "environment"); !why.empty()) {
+        node_.reject_sample(dds::kEnvironmentModelTopic, why, k_, 0.0);
+        continue;
+      }
+      {
         env_ = dds::from_msg(m);
         have_model_ = true;
       }

@@ -14,6 +14,7 @@
 #include "ProcessStatusPubSubTypes.h"
 #include "RunControlPubSubTypes.h"
 #include "dds/qos_profiles.h"
+#include "dds/sample_checks.h"
 #include "dds/service_node.h"
 #include "dds/topic_names.h"
 #include "failure_requests.h"
@@ -199,6 +200,11 @@ class SupervisorService {
       if (!info.valid_data || st.run_id().to_string() != node_.run_id()) continue;
       const std::string name = st.name().to_string();
       if (!expected_.count(name)) continue;
+      // A process reports only its own status: a forged "finished" or digest would end or falsify the run.
+      if (const std::string why = dds::wrong_sender(node_.sender_of(info), name); !why.empty()) {
+        node_.reject_sample(dds::kProcessStatusTopic, name + ": " + why, st.step(), st.t_s());
+        continue;
+      }
       if (st.scenario_digest().to_string() != node_.scenario_digest()) {
         mismatch_ = name + " loaded a different scenario (fingerprint " + st.scenario_digest().to_string() +
                     ", supervisor " + node_.scenario_digest() + ")";

@@ -1,0 +1,34 @@
+// Checks of received samples that the lock-step relies on (issue 7, "hostile DDS samples"): every field a
+// service uses must be finite, the sample must come from the process that owns its key and carry the step
+// the receiver expects. Each returns "" when the sample is acceptable, else why not (for the rejection event).
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "AttitudeCommand.h"
+#include "EnvironmentSample.h"
+#include "RelativeState.h"
+#include "SatelliteState.h"
+
+namespace cs::dds {
+
+std::string non_finite_field(const constellation::SatelliteState& s);
+std::string non_finite_field(const constellation::EnvironmentSample& s);
+std::string non_finite_field(const constellation::RelativeState& s);
+std::string non_finite_field(const constellation::AttitudeCommand& s);
+
+// The sender (a process name of the run, "" when foreign) must be `owner`.
+std::string wrong_sender(const std::string& sender, const std::string& owner);
+
+// A per-key stream of steps that must arrive exactly in order (0, 1, 2, ...): "" and advances when `step` is
+// the next, else "step N, expected M" (a replay, a duplicate or a skip).
+class StepSequence {
+ public:
+  std::string accept(std::uint64_t step);
+  std::uint64_t next() const { return next_; }
+
+ private:
+  std::uint64_t next_ = 0;
+};
+
+}  // namespace cs::dds
