@@ -31,7 +31,13 @@ target_link_libraries(cs_process PUBLIC Threads::Threads cs_scenario cs_digest C
 
 file(GLOB CS_DDS_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds/*.cpp)
 add_library(cs_dds STATIC ${CS_DDS_SRC})
-target_link_libraries(cs_dds PUBLIC cs_topics cs_scenario cs_process fastrtps fastcdr)
+target_link_libraries(cs_dds PUBLIC cs_topics cs_scenario cs_process cs_security fastrtps fastcdr)
+
+# DDS Security: the run-local PKI and signed governance/permissions made with /usr/bin/openssl. No DDS in it.
+file(GLOB CS_SECURITY_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/security/*.cpp)
+add_library(cs_security STATIC ${CS_SECURITY_SRC})
+target_include_directories(cs_security PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cs_security PUBLIC Threads::Threads)
 
 # Recording: MCAP writer/reader, IDL schema parsing, generic CDR decoding, recording digest. No DDS in it.
 file(GLOB CS_RECORDING_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/recording/*.cpp)

@@ -13,6 +13,8 @@ PACKAGES=(
   libcli11-dev                               # command-line parsing of every executable
   nlohmann-json3-dev                         # summary.json and other machine-readable outputs
   libssl-dev                                 # SHA-256 for the state digest
+  openssl                                    # DDS Security: the run's CA, certificates, signed permissions (--secure)
+  iproute2 nftables                          # ip netns, tc netem / nft: multi-host tests in network namespaces
   libzstd-dev liblz4-dev zlib1g-dev          # MCAP recording: chunk compression (zstd, lz4) and CRC-32 (zlib)
   libgtest-dev googletest                    # unit and integration tests
   python3 python3-matplotlib python3-numpy   # plots of run results (Debian's /usr/bin/python3)

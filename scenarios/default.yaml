@@ -55,7 +55,7 @@ integrator:
 # How the processes run and talk to each other.
 run:
   domain_id: 0                     # DDS domain (0..232); use distinct ones for runs side by side
-  transport: shm                   # shm | udp-localhost | udp (udp may leave this host)
+  transport: shm                   # shm | local | udp-localhost | lan | discovery-server | udp (docs/deployment.md)
   realtime: 0                      # 0: as fast as possible; X: X times real time
   grant_window_steps: 10           # steps granted at a time in paced (realtime) mode
   seed: 1                          # seeds every random choice of the run

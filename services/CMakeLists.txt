@@ -17,6 +17,7 @@ target_link_libraries(supervisor PRIVATE cs_dds cs_digest cs_failure_schedule nl
 add_executable(constellation constellation/main.cpp constellation/run_command.cpp constellation/validate_command.cpp
                              constellation/recording_commands.cpp constellation/replay_command.cpp
                              constellation/plot_command.cpp constellation/inject_command.cpp constellation/run_finder.cpp
+                             constellation/tool_transport.cpp
                              constellation/schedule_command.cpp constellation/sweep_command.cpp
                              constellation/study_command.cpp constellation/density_study_command.cpp
                              constellation/python_tool.cpp)

@@ -4,10 +4,13 @@
 #include <chrono>
 #include <stdexcept>
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "dds/network_interface.h"
+#include "dds/security_qos.h"
 #include "dds/topic_names.h"
 
 namespace cs::dds {
@@ -21,6 +24,39 @@ Duration_t seconds(double s) {
   int whole = static_cast<int>(s);
   return Duration_t(whole, static_cast<uint32_t>((s - whole) * 1e9));
 }
+
+Locator_t udp_locator(const std::string& address, int port) {
+  Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(l, address);
+  l.port = static_cast<uint32_t>(port);
+  return l;
+}
+
+void add_shm(fdds::DomainParticipantQos& q, const ParticipantOptions& opts) {
+  auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+  shm->segment_size(8 * 1024 * 1024);
+  if (opts.shm_port_queue_capacity > 0) shm->port_queue_capacity(opts.shm_port_queue_capacity);
+  q.transport().user_transports.push_back(shm);
+}
+
+// UDPv4 bound to one address; initial_peers_range > 0 sizes the unicast peer probing (TOOLCHAIN.md §9).
+void add_udp(fdds::DomainParticipantQos& q, const std::string& address, int initial_peers_range) {
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.push_back(address);
+  if (initial_peers_range > 0) udp->maxInitialPeersRange = static_cast<uint32_t>(initial_peers_range);
+  q.transport().user_transports.push_back(udp);
+}
+
+// Discovery traffic on unicast address:auto-port only (no multicast listener); with peers, the same address
+// is the initial peer list (SIMPLE discovery over unicast).
+void unicast_discovery_on(fdds::DomainParticipantQos& q, const std::string& address, bool peers) {
+  auto& b = q.wire_protocol().builtin;
+  b.metatrafficUnicastLocatorList.clear();
+  b.metatrafficUnicastLocatorList.push_back(udp_locator(address, 0));
+  b.initialPeersList.clear();
+  if (peers) b.initialPeersList.push_back(udp_locator(address, 0));
+}
 }  // namespace
 
 fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts) {
@@ -33,37 +69,64 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts) {
   disc.leaseDuration = seconds(opts.lease_duration_s);
   disc.leaseDuration_announcementperiod = seconds(opts.lease_duration_s / 5.0);
 
-  switch (opts.transport) {
-    case Transport::kShm: {
+  const TransportOptions& t = opts.transport;
+  if (t.kind != Transport::kUdp) {
+    // These profiles are defined here in full: nothing of a default XML profile's transports or servers.
+    q.transport().user_transports.clear();
+    disc.m_DiscoveryServers.clear();
+  }
+  switch (t.kind) {
+    case Transport::kShm:
       // Shared memory only: no UDP socket at all; discovery goes through the SHM port (TOOLCHAIN.md §9).
       q.transport().use_builtin_transports = false;
-      auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-      shm->segment_size(8 * 1024 * 1024);
-      if (opts.shm_port_queue_capacity > 0) shm->port_queue_capacity(opts.shm_port_queue_capacity);
-      q.transport().user_transports.push_back(shm);
+      add_shm(q, opts);
       break;
-    }
-    case Transport::kUdpLocalhost: {
+    case Transport::kUdpLocalhost:
       // UDPv4 on 127.0.0.1 only, unicast discovery (no multicast), initial peers sized to the run.
       q.transport().use_builtin_transports = false;
-      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-      udp->interfaceWhiteList.push_back("127.0.0.1");
-      udp->maxInitialPeersRange = static_cast<uint32_t>(opts.expected_participants + 8);
-      q.transport().user_transports.push_back(udp);
-      Locator_t lo;
-      lo.kind = LOCATOR_KIND_UDPv4;
-      IPLocator::setIPv4(lo, 127, 0, 0, 1);
-      lo.port = 0;
-      q.wire_protocol().builtin.metatrafficUnicastLocatorList.clear();
-      q.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(lo);
-      q.wire_protocol().builtin.initialPeersList.clear();
-      q.wire_protocol().builtin.initialPeersList.push_back(lo);
+      add_udp(q, "127.0.0.1", opts.expected_participants + 8);
+      unicast_discovery_on(q, "127.0.0.1", true);
+      break;
+    case Transport::kLocal:
+      // SHM for the data, UDPv4 on 127.0.0.1 for discovery and for tools without SHM; no multicast anywhere.
+      q.transport().use_builtin_transports = false;
+      add_shm(q, opts);
+      add_udp(q, "127.0.0.1", opts.expected_participants + 8);
+      unicast_discovery_on(q, "127.0.0.1", true);
+      break;
+    case Transport::kLan: {
+      // UDPv4 on one interface with Fast DDS's multicast discovery (239.255.0.1) on that interface only.
+      q.transport().use_builtin_transports = false;
+      if (t.shared_memory) add_shm(q, opts);
+      add_udp(q, ipv4_of_interface(t.interface), 0);
+      break;
+    }
+    case Transport::kDiscoveryServer: {
+      // No multicast: every participant is a client of the run's discovery server (TOOLCHAIN.md §3).
+      if (t.discovery_server == "auto") {
+        throw std::runtime_error(
+            "transport discovery-server with discovery_server auto: the launcher resolves it; started by hand, "
+            "give --discovery-server IPV4:PORT");
+      }
+      const std::string self = ipv4_of_interface(t.interface);
+      q.transport().use_builtin_transports = false;
+      if (t.shared_memory) add_shm(q, opts);
+      add_udp(q, self, 0);
+      unicast_discovery_on(q, self, false);
+      const Ipv4Endpoint server = parse_ipv4_endpoint(t.discovery_server);
+      auto& disc_cfg = q.wire_protocol().builtin.discovery_config;
+      disc_cfg.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+      eprosima::fastrtps::rtps::RemoteServerAttributes srv;
+      eprosima::fastrtps::rtps::get_server_client_default_guidPrefix(kDiscoveryServerId, srv.guidPrefix);
+      srv.metatrafficUnicastLocatorList.push_back(udp_locator(server.address, server.port));
+      disc_cfg.m_DiscoveryServers.push_back(srv);
       break;
     }
     case Transport::kUdp:
       // The user's explicit multi-host choice: Fast DDS defaults or the XML profile they load.
       break;
   }
+  if (!opts.security_dir.empty()) apply_security(q, opts.security_dir, opts.security_identity);
   return q;
 }
 

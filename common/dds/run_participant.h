@@ -23,7 +23,7 @@ namespace fdds = eprosima::fastdds::dds;
 
 struct ParticipantOptions {
   int domain_id = 0;
-  Transport transport = Transport::kShm;
+  TransportOptions transport;  // profile and its settings (scenario run.transport*)
   std::string name;                // participant name, e.g. "satellite/sat-1"
   int expected_participants = 16;  // sizes UDP initial-peer probing on loopback (TOOLCHAIN.md §9)
   // A dead process is noticed by its peers after this long. Not shorter: during the discovery storm of a
@@ -33,6 +33,9 @@ struct ParticipantOptions {
   // SHM: messages this participant's port queues before a sender must drop and repair (0 = Fast DDS's 512).
   // The recorder, which hears every writer, takes a deep one.
   std::uint32_t shm_port_queue_capacity = 0;
+  // DDS Security (dds/security_qos.h): the run's PKI directory and this participant's identity in it.
+  std::string security_dir;
+  std::string security_identity;  // empty: no DDS Security
 };
 
 class RunParticipant {
@@ -85,6 +88,11 @@ class RunParticipant {
   std::map<std::string, fdds::Subscriber*> subscribers_;
   std::vector<fdds::DataWriter*> writers_;
 };
+
+// The discovery server's id (its GUID prefix) of every run: a run's server is told apart by its port.
+inline constexpr int kDiscoveryServerId = 0;
+// The port of the server the launcher starts for a run on this domain (discovery_server: auto).
+inline int auto_discovery_server_port(int domain_id) { return 11811 + domain_id; }
 
 // Participant QoS for a transport choice (exposed for tools and tests).
 fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts);

@@ -1,12 +1,15 @@
 // Shared plumbing of every run process: participant, peer watch, status/event writers, grants.
 #include "dds/service_node.h"
 
+#include <iostream>
+
 #include "EventPubSubTypes.h"
 #include "ProcessStatusPubSubTypes.h"
 #include "RunControlPubSubTypes.h"
 #include "dds/qos_profiles.h"
 #include "dds/topic_names.h"
 #include "process/shutdown_signal.h"
+#include "security/run_pki.h"
 
 namespace cs::dds {
 
@@ -16,6 +19,22 @@ void wait_on(fdds::WaitSet& ws, std::chrono::milliseconds timeout) {
   fdds::ConditionSeq active;
   ws.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout.count() / 1000),
                                                  static_cast<uint32_t>((timeout.count() % 1000) * 1000000)));
+}
+
+std::string security_identity_of(const std::string& process_name) {
+  const std::string sat = satellite_process_name("");
+  if (process_name.rfind(sat, 0) == 0) return security::satellite_identity(process_name.substr(sat.size()));
+  return process_name;  // supervisor, environment, recorder: their identities have the same names
+}
+
+void set_security(ParticipantOptions& opts, const Scenario& sc, const std::string& process_name) {
+  if (!sc.run.security) return;
+  if (sc.run.security_dir.empty()) {
+    throw std::runtime_error("the scenario has security on: give the run's PKI with --security-dir (made by "
+                             "`constellation run --secure`)");
+  }
+  opts.security_dir = sc.run.security_dir;
+  opts.security_identity = security_identity_of(process_name);
 }
 
 std::string participant_name(const std::string& process_name, const std::string& run_id) {
@@ -42,6 +61,7 @@ ServiceNode::ServiceNode(const Scenario& sc, std::string process_name, constella
   opts.domain_id = sc.run.domain_id;
   opts.transport = sc.run.transport;
   opts.name = participant_name(name_, run_id_);
+  set_security(opts, sc, name_);
   opts.expected_participants = static_cast<int>(sc.satellites.size()) + 8;
   fdds::StatusMask mask = fdds::StatusMask::none();
   dds_ = std::make_unique<RunParticipant>(opts, run_id_, this, mask);
@@ -66,15 +86,54 @@ ServiceNode::~ServiceNode() {
 void ServiceNode::on_participant_discovery(fdds::DomainParticipant*, ParticipantDiscoveryInfo&& info) {
   const std::string proc = process_of_participant(info.info.m_participantName.to_string(), run_id_);
   if (proc.empty() || proc == name_) return;
+  const auto& prefix = info.info.m_guid.guidPrefix;
   std::lock_guard<std::mutex> lock(peers_mutex_);
   if (info.status == ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) {
+    if (!claimed_.insert(proc).second) {
+      std::cerr << name_ << ": ignoring a second participant named " << proc << "@" << run_id_
+                << " (an impostor or a stale process)" << std::endl;
+      foreign_.insert(prefix);
+      return;
+    }
+    process_of_prefix_[prefix] = proc;
     present_.insert(proc);
+    peers_changed_.notify_all();
   } else if (info.status == ParticipantDiscoveryInfo::REMOVED_PARTICIPANT ||
              info.status == ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) {
+    auto it = process_of_prefix_.find(prefix);
+    if (it == process_of_prefix_.end()) return;  // an impostor left: nothing of the run is lost
+    process_of_prefix_.erase(it);
     present_.erase(proc);
     lost_.push_back(proc);
     wake_.set_trigger_value(true);
   }
+}
+
+std::string ServiceNode::sender_of(const fdds::SampleInfo& info) {
+  const auto& prefix = info.sample_identity.writer_guid().guidPrefix;
+  if (prefix == dds_->participant()->guid().guidPrefix) return name_;
+  std::unique_lock<std::mutex> lock(peers_mutex_);
+  auto it = process_of_prefix_.find(prefix);
+  if (it != process_of_prefix_.end()) return it->second;
+  if (foreign_.count(prefix)) return "";
+  // A sample can in principle overtake the discovery callback of its participant (another thread): give the
+  // callback a moment, once per unknown participant, before calling the sender foreign.
+  peers_changed_.wait_for(lock, std::chrono::milliseconds(250),
+                          [&] { return process_of_prefix_.count(prefix) > 0; });
+  it = process_of_prefix_.find(prefix);
+  if (it != process_of_prefix_.end()) return it->second;
+  foreign_.insert(prefix);
+  return "";
+}
+
+void ServiceNode::reject_sample(const std::string& topic, const std::string& reason, std::uint64_t step,
+                                double t_s) {
+  const std::uint64_t n = ++rejected_;
+  if (n > kRejectionEvents) return;
+  std::string msg = topic + ": " + reason;
+  if (n == kRejectionEvents) msg += " (further rejections are counted, not reported)";
+  std::cerr << name_ << ": rejected a sample on " << msg << std::endl;
+  publish_event(constellation::SEVERITY_WARNING, "sample_rejected", msg, step, t_s);
 }
 
 std::vector<std::string> ServiceNode::lost_peers() {
@@ -125,6 +184,12 @@ bool ServiceNode::drain_run_control() {
   while (run_control_reader_->take_next_sample(&rc, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     if (rc.run_id().to_string() != run_id_) continue;
+    const std::string from = sender_of(info);
+    if (from != "supervisor") {  // only the supervisor grants; anyone else's "grant" would stall or split the run
+      reject_sample(kRunControlTopic, "run control from " + (from.empty() ? "a foreign participant" : from),
+                    rc.first_step(), 0.0);
+      continue;
+    }
     if (!grants_.accept(rc)) ok = false;
   }
   return ok;

@@ -4,6 +4,8 @@
 #pragma once
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <map>
 #include <mutex>
 #include <set>
 #include <string>
@@ -12,6 +14,8 @@
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/rtps/common/GuidPrefix_t.hpp>
 
 #include "Event.h"
 #include "ProcessStatus.h"
@@ -21,6 +25,12 @@
 #include "scenario/scenario.h"
 
 namespace cs::dds {
+
+// DDS Security: the identity of a run's process in the run's PKI ("satellite/a" -> "sat-a"; the others keep
+// their names), and the participant options of a process of a scenario with security on (nothing when off;
+// throws when on without a PKI folder).
+std::string security_identity_of(const std::string& process_name);
+void set_security(ParticipantOptions& opts, const Scenario& sc, const std::string& process_name);
 
 class ServiceNode : public fdds::DomainParticipantListener {
  public:
@@ -41,6 +51,16 @@ class ServiceNode : public fdds::DomainParticipantListener {
   // Peers (process names of this run) whose participant disappeared (lease expired or left).
   std::vector<std::string> lost_peers();
   std::set<std::string> present_peers();
+
+  // Which process of this run wrote a sample: the process whose participant ("<process>@<run_id>") was
+  // discovered first under that name; "" for anything else (another run's or a foreign participant, or a
+  // second participant claiming a name already taken — an impostor, which is also never counted as a peer).
+  std::string sender_of(const fdds::SampleInfo& info);
+  // A received sample that failed its checks (wrong sender, step, satellite, non-finite values): never used;
+  // reported as a "sample_rejected" warning event (the first kRejectionEvents, then counted only) and logged.
+  void reject_sample(const std::string& topic, const std::string& reason, std::uint64_t step, double t_s);
+  std::uint64_t rejected_samples() const { return rejected_; }
+  static constexpr std::uint64_t kRejectionEvents = 20;
 
   void publish_status(constellation::ProcessStatus& s);  // fills name, role, run id, digest
   void publish_status(constellation::ProcessPhase phase, std::uint64_t step, double t_s,
@@ -71,6 +91,11 @@ class ServiceNode : public fdds::DomainParticipantListener {
   std::mutex peers_mutex_;
   std::set<std::string> present_;
   std::vector<std::string> lost_;
+  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> process_of_prefix_;  // first claim wins
+  std::set<std::string> claimed_;                                                   // names with an owner
+  std::set<eprosima::fastrtps::rtps::GuidPrefix_t> foreign_;  // senders found to be outside the run
+  std::condition_variable peers_changed_;
+  std::atomic<std::uint64_t> rejected_{0};
 };
 
 // Blocks on a WaitSet until one of its conditions triggers or the timeout passes.

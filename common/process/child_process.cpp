@@ -20,7 +20,7 @@ std::string ChildProcess::describe_exit() const {
 }
 
 ChildProcess spawn_child(const std::string& name, const std::vector<std::string>& argv,
-                         const std::string& log_path) {
+                         const std::string& log_path, int stop_signal) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -34,7 +34,7 @@ ChildProcess spawn_child(const std::string& name, const std::vector<std::string>
   }
   if (pid == 0) {
     ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    ::prctl(PR_SET_PDEATHSIG, stop_signal);
     if (::getppid() != parent) _exit(127);  // the launcher died before prctl took effect
     sigset_t none;
     sigemptyset(&none);
@@ -43,7 +43,7 @@ ChildProcess spawn_child(const std::string& name, const std::vector<std::string>
     ::dup2(fd, STDERR_FILENO);
     int devnull = ::open("/dev/null", O_RDONLY);
     if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
-    ::execv(args[0], args.data());
+    ::execvp(args[0], args.data());
     dprintf(STDERR_FILENO, "cannot start %s: %s\n", args[0], strerror(errno));
     _exit(127);
   }
@@ -53,6 +53,7 @@ ChildProcess spawn_child(const std::string& name, const std::vector<std::string>
   c.log_path = log_path;
   c.pid = pid;
   c.running = true;
+  c.stop_signal = stop_signal;
   return c;
 }
 

@@ -20,16 +20,23 @@ const SatelliteSpec* Scenario::find(const std::string& id) const {
   return nullptr;
 }
 
+const std::vector<std::string>& transport_names() {
+  static const std::vector<std::string> names{"shm",   "udp-localhost", "udp", "local",
+                                              "lan",   "discovery-server"};
+  return names;
+}
+
 const char* to_string(Transport t) {
-  switch (t) {
-    case Transport::kShm:
-      return "shm";
-    case Transport::kUdpLocalhost:
-      return "udp-localhost";
-    case Transport::kUdp:
-      return "udp";
+  const auto i = static_cast<std::size_t>(t);
+  return i < transport_names().size() ? transport_names()[i].c_str() : "unknown";
+}
+
+std::optional<Transport> parse_transport(const std::string& name) {
+  const auto& names = transport_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<Transport>(i);
   }
-  return "unknown";
+  return std::nullopt;
 }
 
 }  // namespace cs

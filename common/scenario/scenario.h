@@ -198,11 +198,32 @@ struct FormationSpec {
   std::array<double, 6> study_sigma{100, 10, 100, 0, 0.01, 0.01};
 };
 
-enum class Transport { kShm, kUdpLocalhost, kUdp };
+// DDS transport profiles (docs/deployment.md; deploy/profiles/*.xml are the same as Fast DDS XML):
+// kLocal: SHM + UDPv4 on 127.0.0.1, unicast only; kShm: shared memory only; kUdpLocalhost: UDPv4 on 127.0.0.1,
+// unicast only; kLan: UDPv4 (+ SHM) on one named interface with multicast discovery; kDiscoveryServer: no
+// multicast, discovery through fast-discovery-server; kUdp: Fast DDS's defaults or the XML profile in
+// FASTRTPS_DEFAULT_PROFILES_FILE.
+enum class Transport { kShm, kUdpLocalhost, kUdp, kLocal, kLan, kDiscoveryServer };
+
+struct TransportOptions {
+  Transport kind = Transport::kShm;
+  // lan, discovery-server: the interface DDS binds to, by name (eth0) or IPv4 address. Empty: 127.0.0.1.
+  std::string interface;
+  // discovery-server: "auto" (the launcher starts fast-discovery-server on the interface's address) or
+  // IPV4:PORT of a server the user runs.
+  std::string discovery_server = "auto";
+  // lan, discovery-server: processes on one host also use shared memory (off: every byte crosses the network).
+  bool shared_memory = true;
+
+  TransportOptions() = default;
+  TransportOptions(Transport k) : kind(k) {}  // NOLINT(google-explicit-constructor): a kind is an option set
+};
 
 struct RunOptions {
   int domain_id = 0;
-  Transport transport = Transport::kShm;
+  TransportOptions transport;
+  bool security = false;  // DDS Security: authentication, access control, encryption (docs/deployment.md)
+  std::string security_dir;  // the run's PKI folder, made by the launcher (--security-dir; never in a file)
   double realtime_factor = 0;   // 0: batch (as fast as possible); X: X times real time
   int grant_window_steps = 10;  // window of steps per grant in paced mode
   // Debug: random delay (0..max µs, seeded) before every state publication, to prove determinism.
@@ -239,6 +260,9 @@ struct Scenario {
 };
 
 const char* to_string(Transport t);
+// The profile of a name as written in scenarios and on command lines; nullopt for an unknown name.
+std::optional<Transport> parse_transport(const std::string& name);
+const std::vector<std::string>& transport_names();
 
 // The first step k with k · step_s ≥ t_s (the step at whose start a failure at t_s takes effect; 0 for t_s ≤
 // 0, saturating at UINT64_MAX). The supervisor and the single-process reference use this one rule.

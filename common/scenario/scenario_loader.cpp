@@ -23,11 +23,37 @@
 #include "scenario/yaml_schema.h"
 
 namespace cs {
+namespace {
+
+// A key or message as what() prints it: control characters escaped (\x00: a NUL of the input would end the
+// message there), and cut after max_bytes (on a UTF-8 boundary) so that a megabyte of hostile input is not
+// echoed whole. key() keeps the key as it was.
+std::string printable(const std::string& s, std::size_t max_bytes) {
+  std::string out;
+  for (const char c : s) {
+    if (out.size() >= max_bytes) {
+      while (!out.empty() && (static_cast<unsigned char>(out.back()) & 0xC0) == 0x80) out.pop_back();
+      if (!out.empty() && static_cast<unsigned char>(out.back()) >= 0xC0) out.pop_back();
+      return out + "...";
+    }
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", u);
+      out += escaped;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 ScenarioError::ScenarioError(const std::string& file, int line, int column, const std::string& key,
                              const std::string& what)
-    : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": key '" + key +
-                         "': " + what),
+    : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": key '" +
+                         printable(key, 200) + "': " + printable(what, 1500)),
       file_(file),
       key_(key),
       line_(line),
@@ -48,8 +74,17 @@ constexpr double kMultipleTolerance = 1e-9;  // duration_s / step_s, relative
 constexpr double kMaxSteps = 1e12;
 constexpr const char* kCommandLine = "command line";
 
-const std::vector<std::string> kTransportNames = {"shm", "udp-localhost", "udp"};
-const Transport kTransports[] = {Transport::kShm, Transport::kUdpLocalhost, Transport::kUdp};
+// A discovery server's address as written: "auto" or IPV4:PORT. Empty when it is fine, else the problem.
+std::string discovery_server_problem(const std::string& s) {
+  if (s == "auto") return "";
+  unsigned a = 0, b = 0, c = 0, d = 0, port = 0;
+  char tail = 0;
+  if (std::sscanf(s.c_str(), "%u.%u.%u.%u:%u%c", &a, &b, &c, &d, &port, &tail) != 5 || a > 255 || b > 255 ||
+      c > 255 || d > 255 || port == 0 || port > 65535) {
+    return "expected auto or an IPv4 address with a port such as 10.0.0.1:11811, got '" + s + "'";
+  }
+  return "";
+}
 
 // Error unless duration is a whole number (>= 1) of steps within kMultipleTolerance relative.
 std::optional<std::string> multiple_problem(double duration_s, double step_s) {
@@ -158,7 +193,7 @@ class Loader {
  private:
   void read_root(const Value& root) {
     const Map m = root.map({"name", "epoch", "step_s", "duration_s", "constants", "environment", "integrator",
-                            "run", "recording", "failures", "satellites", "formation"});
+                            "run", "security", "recording", "failures", "satellites", "formation"});
     sc_.source_path = file_;
     sc_.name = m.require("name").string();
 
@@ -177,6 +212,7 @@ class Loader {
     if (const auto v = m.get("environment")) read_environment(*v);
     if (const auto v = m.get("integrator")) read_integrator(*v);
     if (const auto v = m.get("run")) read_run(*v);
+    if (const auto v = m.get("security")) sc_.run.security = v->choice({"off", "on", "false", "true"}) % 2 == 1;
     if (const auto v = m.get("recording")) read_recording(*v);
 
     sc_.environment.epoch_jd_utc = sc_.epoch_jd_utc;
@@ -203,7 +239,8 @@ class Loader {
     EnvironmentConfig& env = sc_.environment;
     if (const auto x = m.get("data_dir")) {
       env.data_dir = relative_to_scenario(x->string());
-      if (!std::filesystem::is_directory(env.data_dir)) x->fail("no such folder: " + env.data_dir);
+      std::error_code ec;  // e.g. a name too long for the file system: not a folder either
+      if (!std::filesystem::is_directory(env.data_dir, ec)) x->fail("no such folder: " + env.data_dir);
     }
     if (const auto g = m.get("gravity")) {
       const Map gm = g->map({"j2"});
@@ -282,7 +319,8 @@ class Loader {
   }
 
   static void require_data_file(const Value& at, const std::string& path) {
-    if (!std::filesystem::is_regular_file(path))
+    std::error_code ec;  // e.g. a name too long for the file system: no such file either
+    if (!std::filesystem::is_regular_file(path, ec))
       at.fail("needs the data file " + path + ", which does not exist");
   }
 
@@ -302,11 +340,22 @@ class Loader {
   }
 
   void read_run(const Value& v) {
-    const Map m = v.map(
-        {"domain_id", "transport", "realtime", "grant_window_steps", "seed", "debug_publish_jitter_us"});
+    const Map m = v.map({"domain_id", "transport", "interface", "discovery_server", "shared_memory", "realtime",
+                         "grant_window_steps", "seed", "debug_publish_jitter_us"});
     RunOptions& r = sc_.run;
     if (const auto x = m.get("domain_id")) r.domain_id = static_cast<int>(x->integer(0, 232));
-    if (const auto x = m.get("transport")) r.transport = kTransports[x->choice(kTransportNames)];
+    if (const auto x = m.get("transport")) r.transport.kind = static_cast<Transport>(x->choice(transport_names()));
+    if (const auto x = m.get("interface")) r.transport.interface = x->string();
+    if (const auto x = m.get("discovery_server")) {
+      r.transport.discovery_server = x->string();
+      const std::string problem = discovery_server_problem(r.transport.discovery_server);
+      if (!problem.empty()) x->fail(problem);
+    }
+    if (const auto x = m.get("shared_memory")) r.transport.shared_memory = x->boolean();
+    if (r.transport.kind == Transport::kLan && r.transport.interface.empty()) {
+      m.fail_at_key(m.has("transport") ? "transport" : "interface",
+                    "transport lan needs run.interface: the network interface (name or IPv4 address) to use");
+    }
     if (const auto x = m.get("realtime")) r.realtime_factor = x->number(Range::at_least(0));
     if (const auto x = m.get("grant_window_steps")) {
       r.grant_window_steps = static_cast<int>(x->integer(1, std::numeric_limits<int>::max()));
@@ -1017,7 +1066,23 @@ void apply_overrides(Scenario& sc, const ScenarioOverrides& o) {
     }
     sc.run.debug_publish_jitter_us = *o.debug_publish_jitter_us;
   }
-  if (o.transport) sc.run.transport = *o.transport;
+  if (o.transport) sc.run.transport.kind = *o.transport;
+  if (o.interface) sc.run.transport.interface = *o.interface;
+  if (o.discovery_server) {
+    const std::string problem = discovery_server_problem(*o.discovery_server);
+    if (!problem.empty()) command_line_error("run.discovery_server", problem);
+    sc.run.transport.discovery_server = *o.discovery_server;
+  }
+  if (o.shared_memory) sc.run.transport.shared_memory = *o.shared_memory;
+  if (sc.run.transport.kind == Transport::kLan && sc.run.transport.interface.empty()) {
+    command_line_error("run.interface",
+                       "transport lan needs an interface (--interface NAME or run.interface in the scenario)");
+  }
+  if (o.security) sc.run.security = *o.security;
+  if (o.security_dir) {
+    sc.run.security = true;
+    sc.run.security_dir = *o.security_dir;
+  }
 }
 
 }  // namespace

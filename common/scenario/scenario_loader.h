@@ -31,6 +31,11 @@ struct ScenarioOverrides {
   std::optional<int> domain_id;
   std::optional<int> debug_publish_jitter_us;
   std::optional<Transport> transport;
+  std::optional<std::string> interface;         // run.transport.interface
+  std::optional<std::string> discovery_server;  // run.transport.discovery_server
+  std::optional<bool> shared_memory;            // run.transport.shared_memory
+  std::optional<bool> security;                 // DDS Security on (--secure)
+  std::optional<std::string> security_dir;      // the run's PKI folder (--security-dir)
 };
 
 Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides = {});

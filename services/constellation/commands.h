@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tool_transport.h"
+
 namespace cs {
 
 struct RunCommandOptions {
@@ -15,6 +17,12 @@ struct RunCommandOptions {
   std::optional<double> realtime;
   std::optional<int> domain_id;
   std::string transport;
+  std::optional<std::string> interface;
+  std::optional<std::string> discovery_server;
+  bool no_shared_memory = false;
+  bool secure = false;
+  std::string hosts_file;      // --hosts: where the processes go (docs/deployment.md)
+  bool print_commands = false;  // with --hosts: print each host's commands instead of starting them
   std::optional<int> debug_jitter_us;
   bool quiet = false;
   bool plot = false;  // write the report (PNG + index.html) of the recording into <out>/report
@@ -35,7 +43,7 @@ struct InjectCommandOptions {
   bool now = false;
   double magnitude = 0;
   int domain_id = 0;
-  std::string transport = "shm";
+  ToolTransportOptions transport;
   std::string run_id;  // empty: the one run found on the domain
   double timeout_s = 10;
 };

@@ -43,12 +43,6 @@ std::string unique_requester() {
   return s.str();
 }
 
-Transport transport_of(const std::string& name) {
-  return name == "udp"             ? Transport::kUdp
-         : name == "udp-localhost" ? Transport::kUdpLocalhost
-                                   : Transport::kShm;
-}
-
 std::chrono::milliseconds until(Clock::time_point deadline, std::chrono::milliseconds at_most) {
   const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
   return std::clamp(left, std::chrono::milliseconds(1), at_most);
@@ -82,7 +76,7 @@ std::string find_run(RunFinder& finder, const InjectCommandOptions& o, Clock::ti
     }
     if (Clock::now() >= deadline) {
       std::cerr << "constellation: no run" << (o.run_id.empty() ? "" : " '" + o.run_id + "'")
-                << " found on DDS domain " << o.domain_id << " (" << o.transport << ") within " << o.timeout_s
+                << " found on DDS domain " << o.domain_id << " (" << o.transport.transport << ") within " << o.timeout_s
                 << " s" << (runs.empty() ? "" : "; runs there: " + join(runs)) << std::endl;
       *code = kNoRun;
       return "";
@@ -120,8 +114,7 @@ void add_inject_command(CLI::App& app, InjectCommandOptions& o) {
   at->excludes(now);
   cmd->add_option("--magnitude", o.magnitude, "N m: friction (> 0) or torque-limit (0 < X <= max_torque_Nm)");
   cmd->add_option("--domain", o.domain_id, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
-  cmd->add_option("--transport", o.transport, "shm (default) | udp-localhost | udp")
-      ->check(CLI::IsMember({"shm", "udp-localhost", "udp"}));
+  add_tool_transport_options(cmd, o.transport);
   cmd->add_option("--run-id", o.run_id, "the run to inject into (default: the only run on the domain)");
   cmd->add_option("--timeout", o.timeout_s, "seconds to find the run and get its answer (default 10)")
       ->check(CLI::PositiveNumber);
@@ -133,7 +126,12 @@ int inject_command(const InjectCommandOptions& o) {
   const std::string requester = unique_requester();
   dds::ParticipantOptions po;
   po.domain_id = o.domain_id;
-  po.transport = transport_of(o.transport);
+  try {
+    apply_tool_transport(o.transport, po);
+  } catch (const std::exception& e) {
+    std::cerr << "constellation: " << e.what() << std::endl;
+    return 2;
+  }
   po.name = "inject/" + requester;
   po.expected_participants = 64;
   RunFinder finder(po);

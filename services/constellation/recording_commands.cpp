@@ -40,8 +40,7 @@ void add_recording_commands(CLI::App& app, RecordingCommandOptions& o) {
                 "stepwise: each simulated step is acknowledged by the readers before the next");
   rep->add_option("--topics", o.topics, "only these topics")->delimiter(',');
   rep->add_option("--domain", o.domain_id, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
-  rep->add_option("--transport", o.transport, "shm (default) | udp-localhost | udp")
-      ->check(CLI::IsMember({"shm", "udp-localhost", "udp"}));
+  add_tool_transport_options(rep, o.transport);
   rep->add_option("--run-id", o.run_id,
                   "publish as this run (partition cs.<run-id>; default: the recorded run)");
   rep->add_option("--wait-for-readers", o.wait_readers_s, "wait up to N s for a reader before publishing");

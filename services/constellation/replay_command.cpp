@@ -62,9 +62,7 @@ int replay_command(const RecordingCommandOptions& o) {
 
   dds::ParticipantOptions po;
   po.domain_id = o.domain_id;
-  po.transport = o.transport == "udp"             ? Transport::kUdp
-                 : o.transport == "udp-localhost" ? Transport::kUdpLocalhost
-                                                  : Transport::kShm;
+  apply_tool_transport(o.transport, po);
   po.name = "replay@" + run_id;
   dds::RunParticipant participant(po, run_id);
   const std::set<std::string> only(o.topics.begin(), o.topics.end());

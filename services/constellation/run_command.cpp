@@ -29,6 +29,9 @@
 #include "process/shutdown_signal.h"
 #include "recording/mcap_reader.h"
 #include "recording_commands.h"
+#include "dds/network_interface.h"
+#include "scenario/host_plan.h"
+#include "security/run_pki.h"
 #include "scenario/scenario_loader.h"
 
 namespace cs {
@@ -51,6 +54,17 @@ std::string timestamp() {
   std::ostringstream s;
   s << std::put_time(&tm, "%Y%m%d-%H%M%S");
   return s.str();
+}
+
+// A word as a POSIX shell reads it back (for --print-commands).
+std::string shell_quote(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./:=@%+,") ==
+                        std::string::npos) {
+    return w;
+  }
+  std::string q = "'";
+  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
 }
 
 std::string make_run_id() {
@@ -128,7 +142,8 @@ nlohmann::json describe_recording(const std::string& path) {
 
 class Launcher {
  public:
-  Launcher(const RunCommandOptions& o, Scenario sc) : o_(o), sc_(std::move(sc)), reaper_(wake_) {}
+  Launcher(const RunCommandOptions& o, Scenario sc, std::optional<HostPlan> plan)
+      : o_(o), sc_(std::move(sc)), plan_(std::move(plan)), reaper_(wake_) {}
 
   int run() {
     run_id_ = make_run_id();
@@ -137,8 +152,14 @@ class Launcher {
     out_dir_ = fs::canonical(out_dir_).string();
     start_shutdown_watch([this](int) { wake_.set_trigger_value(true); });
     reaper_.start();
-    open_progress_reader();
     try {
+      if (sc_.run.security) prepare_security();
+      start_discovery_server();
+      if (o_.print_commands) {
+        start_processes();
+        return print_commands();
+      }
+      open_progress_reader();
       start_processes();
     } catch (const std::exception& e) {
       std::cerr << "constellation: " << e.what() << std::endl;
@@ -149,7 +170,7 @@ class Launcher {
   }
 
  private:
-  std::vector<std::string> common_args(const std::string& exe) const {
+  std::vector<std::string> common_args(const std::string& exe, const std::string& process) const {
     std::vector<std::string> a{exe,
                                "--scenario",
                                fs::absolute(o_.scenario).string(),
@@ -158,71 +179,179 @@ class Launcher {
                                "--domain",
                                std::to_string(sc_.run.domain_id),
                                "--transport",
-                               to_string(sc_.run.transport)};
+                               to_string(sc_.run.transport.kind)};
+    const std::string iface = interface_for(process);
+    if (!iface.empty()) a.insert(a.end(), {"--interface", iface});
+    if (!ds_endpoint_.empty()) a.insert(a.end(), {"--discovery-server", ds_endpoint_});
+    if (!sc_.run.transport.shared_memory) a.push_back("--no-shared-memory");
+    if (!security_dir_.empty()) a.insert(a.end(), {"--security-dir", security_dir_});
     if (o_.duration_s) a.insert(a.end(), {"--duration", std::to_string(*o_.duration_s)});
     if (o_.debug_jitter_us)
       a.insert(a.end(), {"--debug-publish-jitter-us", std::to_string(*o_.debug_jitter_us)});
     return a;
   }
 
-  void spawn(const std::string& name, std::vector<std::string> args) {
-    std::string log = out_dir_ + "/logs/" + name + ".log";
-    std::replace(log.begin() + static_cast<long>(out_dir_.size()) + 6, log.end(), '/', '-');
-    children_.push_back(spawn_child(name, args, log));
+  // The address a process binds to: its host's (--hosts) or the scenario's interface.
+  std::string interface_for(const std::string& process) const {
+    if (plan_) return plan_->host_for(process).address;
+    return sc_.run.transport.interface;
+  }
+
+  std::string log_path_of(const std::string& name) const {
+    std::string log = name;
+    std::replace(log.begin(), log.end(), '/', '-');
+    return out_dir_ + "/logs/" + log + ".log";
+  }
+
+  // The command line of a process as the launcher runs it: on its host through the host's prefix.
+  std::vector<std::string> placed(const std::string& name, std::vector<std::string> args) const {
+    if (!plan_) return args;
+    std::vector<std::string> full = plan_->host_for(name).exec;
+    full.insert(full.end(), args.begin(), args.end());
+    return full;
+  }
+
+  void spawn(const std::string& name, std::vector<std::string> args, int stop_signal = SIGTERM) {
+    if (o_.print_commands) {
+      planned_.emplace_back(name, std::move(args));
+      return;
+    }
+    children_.push_back(spawn_child(name, placed(name, args), log_path_of(name), stop_signal));
     reaper_.child_started();
+  }
+
+  // discovery-server with discovery_server auto (or any --hosts run): the launcher's own server, started
+  // first on its host and stopped last (with SIGINT: fast-discovery-server ignores SIGTERM).
+  void start_discovery_server() {
+    TransportOptions& t = sc_.run.transport;
+    if (t.kind != Transport::kDiscoveryServer) return;
+    if (t.discovery_server != "auto") {
+      ds_endpoint_ = t.discovery_server;
+      return;
+    }
+    const std::string address =
+        plan_ ? plan_->host(plan_->discovery_server_host).address : dds::ipv4_of_interface(t.interface);
+    const int port = dds::auto_discovery_server_port(sc_.run.domain_id);
+    ds_endpoint_ = address + ":" + std::to_string(port);
+    if (plan_) plan_->host_of_process["discovery-server"] = plan_->discovery_server_host;
+    spawn("discovery-server",
+          {"fast-discovery-server", "-i", std::to_string(dds::kDiscoveryServerId), "-l", address, "-p",
+           std::to_string(port)},
+          SIGINT);
+    if (!children_.empty()) children_.back().infrastructure = true;
   }
 
   void start_processes() {
     const std::string bin = executable_dir();
-    auto sup = common_args(bin + "/supervisor");
+    auto sup = common_args(bin + "/supervisor", "supervisor");
     sup.insert(sup.end(), {"--out", out_dir_});
     if (o_.realtime) sup.insert(sup.end(), {"--realtime", std::to_string(*o_.realtime)});
-    auto start_sats = [&] {
-      for (const auto& s : sc_.satellites) {
-        auto a = common_args(bin + "/satellite");
-        a.insert(a.end(), {"--id", s.id});
-        spawn(dds::satellite_process_name(s.id), a);
-      }
+    auto satellite = [&](const SatelliteSpec& s) {
+      const std::string name = dds::satellite_process_name(s.id);
+      auto a = common_args(bin + "/satellite", name);
+      a.insert(a.end(), {"--id", s.id});
+      spawn(name, a);
     };
     if (sc_.recording.enabled) {
-      auto rec = common_args(bin + "/recorder");
+      auto rec = common_args(bin + "/recorder", "recorder");
       rec.insert(rec.end(), {"--file", recording_path()});
       spawn("recorder", rec);
     }
     if (o_.start_order == "satellites-first") {
-      std::vector<SatelliteSpec> rev(sc_.satellites.rbegin(), sc_.satellites.rend());
-      for (const auto& s : rev) {
-        auto a = common_args(bin + "/satellite");
-        a.insert(a.end(), {"--id", s.id});
-        spawn(dds::satellite_process_name(s.id), a);
-      }
-      spawn("environment", common_args(bin + "/environment"));
+      for (auto it = sc_.satellites.rbegin(); it != sc_.satellites.rend(); ++it) satellite(*it);
+      spawn("environment", common_args(bin + "/environment", "environment"));
       spawn("supervisor", sup);
     } else {
       spawn("supervisor", sup);
-      spawn("environment", common_args(bin + "/environment"));
-      start_sats();
+      spawn("environment", common_args(bin + "/environment", "environment"));
+      for (const auto& s : sc_.satellites) satellite(s);
     }
+    if (!o_.quiet && !o_.print_commands) {
+      std::cout << "constellation: run " << run_id_ << " of '" << sc_.name << "': " << run_process_count()
+                << " processes on DDS domain " << sc_.run.domain_id << " (" << to_string(sc_.run.transport.kind)
+                << (ds_endpoint_.empty() ? "" : " " + ds_endpoint_) << (security_dir_.empty() ? "" : ", secure")
+                << (plan_ ? ", hosts from " + plan_->source_path : "") << "), results in " << out_dir_
+                << std::endl;
+    }
+  }
+
+  std::size_t run_process_count() const {
+    return static_cast<std::size_t>(
+        std::count_if(children_.begin(), children_.end(), [](const ChildProcess& c) { return !c.infrastructure; }));
+  }
+
+  // A process killed by a signal leaves its Fast DDS shared-memory segments in /dev/shm; `fastdds shm clean`
+  // removes the segments that no live process holds (TOOLCHAIN.md §2).
+  void clean_shared_memory(const std::vector<ChildProcess>& failed) {
+    const bool killed = std::any_of(failed.begin(), failed.end(), [](const ChildProcess& c) { return c.signaled; });
+    if (!killed || plan_) return;
+    try {
+      children_.push_back(spawn_child("shm-clean", {"fastdds", "shm", "clean"}, log_path_of("shm-clean")));
+      children_.back().infrastructure = true;
+      reaper_.child_started();
+      wait_children(10.0);
+    } catch (const std::exception& e) {
+      std::cerr << "constellation: could not clean shared memory: " << e.what() << std::endl;
+    }
+  }
+
+  // --secure: the run's own CA, an identity per process, governance and permissions signed by the CA.
+  void prepare_security() {
+    security_dir_ = out_dir_ + "/security";
+    std::vector<std::string> ids;
+    for (const auto& s : sc_.satellites) ids.push_back(s.id);
+    const auto t0 = Clock::now();
+    security::make_run_pki(security_dir_, run_id_, sc_.run.domain_id, security::run_security_roles(ids, run_id_));
     if (!o_.quiet) {
-      std::cout << "constellation: run " << run_id_ << " of '" << sc_.name << "': " << children_.size()
-                << " processes on DDS domain " << sc_.run.domain_id << " (" << to_string(sc_.run.transport)
-                << "), results in " << out_dir_ << std::endl;
+      std::cout << "constellation: DDS Security on: run CA and " << ids.size() + 5 << " identities in "
+                << security_dir_ << " ("
+                << std::llround(std::chrono::duration<double>(Clock::now() - t0).count() * 1000) << " ms)"
+                << std::endl;
     }
+  }
+
+  // --print-commands: what to start on each host, by hand or by the user's own tooling.
+  int print_commands() const {
+    std::map<std::string, std::vector<const std::pair<std::string, std::vector<std::string>>*>> by_host;
+    for (const auto& p : planned_) by_host[plan_ ? plan_->host_for(p.first).name : "localhost"].push_back(&p);
+    std::cout << "# run " << run_id_ << " of '" << sc_.name << "' (" << to_string(sc_.run.transport.kind)
+              << (ds_endpoint_.empty() ? "" : ", discovery server " + ds_endpoint_) << ")\n"
+              << "# start the discovery server first and the supervisor's host before the others; every host "
+                 "needs the same build, the scenario at the same path"
+              << (security_dir_.empty() ? "" : " and " + security_dir_) << "\n";
+    for (const auto& [host, procs] : by_host) {
+      std::cout << "\n# on host " << host << "\n";
+      for (const auto* p : procs) {
+        for (std::size_t i = 0; i < p->second.size(); ++i) std::cout << (i ? " " : "") << shell_quote(p->second[i]);
+        std::cout << " > " << shell_quote(log_path_of(p->first)) << " 2>&1 &\n";
+      }
+    }
+    return 0;
   }
 
   std::string recording_path() const { return out_dir_ + "/recording.mcap"; }
 
   void open_progress_reader() {
+    waitset_.attach_condition(wake_);
     dds::ParticipantOptions po;
     po.domain_id = sc_.run.domain_id;
     po.transport = sc_.run.transport;
+    if (!ds_endpoint_.empty()) po.transport.discovery_server = ds_endpoint_;
+    if (plan_) {
+      // Across hosts the launcher hears progress only where it has an address of its own in the plan.
+      if (plan_->launcher_address.empty()) return;
+      po.transport.interface = plan_->launcher_address;
+    }
+    if (!security_dir_.empty()) {
+      po.security_dir = security_dir_;
+      po.security_identity = "launcher";
+    }
     po.name = "constellation@" + run_id_;
     po.expected_participants = static_cast<int>(sc_.satellites.size()) + 8;
     dds_ = std::make_unique<dds::RunParticipant>(po, run_id_);
     status_reader_ =
         dds_->reader(dds_->topic<constellation::ProcessStatusPubSubType>(dds::kProcessStatusTopic),
                      dds::latched_reader_qos(false, static_cast<int>(sc_.satellites.size()) + 16));
-    waitset_.attach_condition(wake_);
     auto& c = status_reader_->get_statuscondition();
     c.set_enabled_statuses(fdds::StatusMask::data_available());
     waitset_.attach_condition(c);
@@ -247,14 +376,17 @@ class Launcher {
     }
   }
 
-  bool any_running() const {
-    return std::any_of(children_.begin(), children_.end(), [](const ChildProcess& c) { return c.running; });
+  // Running children; without infrastructure: the run's own processes only.
+  bool any_running(bool with_infrastructure = true) const {
+    return std::any_of(children_.begin(), children_.end(), [&](const ChildProcess& c) {
+      return c.running && (with_infrastructure || !c.infrastructure);
+    });
   }
 
-  // SIGTERM to every running child, then SIGKILL to whatever is left after the grace period.
+  // Stop signal to every running child, then SIGKILL to whatever is left after the grace period.
   void stop_all(double grace_s = 4.0) {
     for (auto& c : children_) {
-      if (c.running) ::kill(c.pid, SIGTERM);
+      if (c.running) ::kill(c.pid, c.stop_signal);
     }
     wait_children(grace_s);
     for (auto& c : children_) {
@@ -263,10 +395,10 @@ class Launcher {
     wait_children(2.0);
   }
 
-  void wait_children(double seconds) {
+  void wait_children(double seconds, bool with_infrastructure = true) {
     const auto deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
-    while (any_running() && Clock::now() < deadline) {
+    while (any_running(with_infrastructure) && Clock::now() < deadline) {
       fdds::ConditionSeq active;
       waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 100000000));
       wake_.set_trigger_value(false);
@@ -276,6 +408,7 @@ class Launcher {
   }
 
   void drain_status() {
+    if (status_reader_ == nullptr) return;
     constellation::ProcessStatus st;
     fdds::SampleInfo info;
     while (status_reader_->take_next_sample(&st, &info) == ReturnCode_t::RETCODE_OK) {
@@ -315,24 +448,26 @@ class Launcher {
     end_progress_line();
     // A short grace so that related exits (peers noticing the loss) are collected before reporting.
     wait_children(0.3);
-    std::vector<const ChildProcess*> failed;
+    std::vector<ChildProcess> failed;  // copies: children_ grows below
     for (const auto& name : exit_order_) {
       for (const auto& c : children_) {
-        if (c.name == name && !c.running && (c.signaled || c.exit_code != 0)) failed.push_back(&c);
+        if (c.name == name && !c.running && (c.signaled || c.exit_code != 0)) failed.push_back(c);
       }
     }
     stop_all();
+    clean_shared_memory(failed);
     if (failed.empty()) {
       std::cerr << "constellation: a process ended before the run completed" << std::endl;
     }
     for (std::size_t i = 0; i < failed.size() && i < 3; ++i) {
-      const ChildProcess& c = *failed[i];
+      const ChildProcess& c = failed[i];
       std::cerr << "constellation: process " << c.name << " (pid " << c.pid << ") " << c.describe_exit()
                 << (i == 0 ? "" : " (after the first failure)") << "; last lines of " << c.log_path << ":\n"
                 << tail_lines(c.log_path, 8);
     }
     std::cerr << "constellation: run failed; all processes stopped; logs in " << out_dir_ << "/logs"
               << std::endl;
+    record_failure(failed);
     if (sc_.recording.enabled && fs::exists(recording_path())) {
       try {
         const nlohmann::json rec = describe_recording(recording_path());
@@ -365,25 +500,50 @@ class Launcher {
       drain_status();
       for (const auto& c : children_) {
         if (c.running) continue;
-        if (c.signaled || c.exit_code != 0) return report_failure();
+        if (c.signaled || c.exit_code != 0 || c.infrastructure) return report_failure();
         if (c.name == "supervisor") supervisor_done = true;
       }
       if (supervisor_done) break;
-      if (!any_running()) return report_failure();
+      if (!any_running(false)) return report_failure();
       show_progress(false);
     }
     show_progress(true);
     end_progress_line();
-    wait_children(10.0);
+    wait_children(10.0, false);
     for (const auto& c : children_) {
       if (!c.running && (c.signaled || c.exit_code != 0)) return report_failure();
     }
-    if (any_running()) {
+    if (any_running(false)) {
       std::cerr << "constellation: processes did not leave after the run ended; stopping them" << std::endl;
       stop_all();
       return 1;
     }
+    stop_all();  // the infrastructure (discovery server) goes last
     return summarize();
+  }
+
+  // summary.json says which process failed first and how (written here when the supervisor wrote none).
+  void record_failure(const std::vector<ChildProcess>& failed) {
+    nlohmann::json f;
+    if (!failed.empty()) {
+      f["process"] = failed.front().name;
+      f["how"] = failed.front().describe_exit();
+      f["signal"] = failed.front().signaled ? failed.front().signal : 0;
+      f["exit_code"] = failed.front().signaled ? -1 : failed.front().exit_code;
+    } else {
+      f["process"] = "";
+      f["how"] = "a process ended before the run completed";
+    }
+    const std::string path = out_dir_ + "/summary.json";
+    if (!fs::exists(path)) {
+      nlohmann::json j;
+      j["status"] = "failed";
+      j["run_id"] = run_id_;
+      j["scenario"] = sc_.name;
+      j["reason"] = f["process"].get<std::string>() + " " + f["how"].get<std::string>();
+      std::ofstream(path) << j.dump(2) << "\n";
+    }
+    add_to_summary("failure", f);
   }
 
   void add_to_summary(const std::string& key, const nlohmann::json& value) {
@@ -445,7 +605,11 @@ class Launcher {
 
   RunCommandOptions o_;
   Scenario sc_;
+  std::optional<HostPlan> plan_;
   std::string run_id_, out_dir_;
+  std::string ds_endpoint_;   // the discovery server's IPV4:PORT (discovery-server transport)
+  std::string security_dir_;  // the run's PKI (DDS Security), empty when off
+  std::vector<std::pair<std::string, std::vector<std::string>>> planned_;  // --print-commands
   fdds::GuardCondition wake_;
   Reaper reaper_;
   std::unique_ptr<dds::RunParticipant> dds_;
@@ -471,8 +635,20 @@ void add_run_command(CLI::App& app, RunCommandOptions& o) {
                   "pace the run at this multiple of real time (default: as fast as possible)");
   cmd->add_option("--domain", o.domain_id, "DDS domain id (default: run.domain_id of the scenario)");
   cmd->add_option("--transport", o.transport,
-                  "DDS transport: shm (default) | udp-localhost | udp (multi-host)")
-      ->check(CLI::IsMember({"shm", "udp-localhost", "udp"}));
+                  "DDS transport profile: shm (default) | local | udp-localhost | lan | discovery-server | udp "
+                  "(docs/deployment.md)")
+      ->check(CLI::IsMember(transport_names()));
+  cmd->add_option("--interface", o.interface, "lan, discovery-server: network interface (name or IPv4 address)");
+  cmd->add_option("--discovery-server", o.discovery_server,
+                  "discovery-server: auto (the launcher starts fast-discovery-server) or IPV4:PORT");
+  cmd->add_flag("--no-shared-memory", o.no_shared_memory, "lan, discovery-server: UDP only, no shared memory");
+  cmd->add_flag("--secure", o.secure,
+                "DDS Security: a run-local CA, identities and signed permissions; authenticated, access-"
+                "controlled and encrypted (docs/deployment.md)");
+  cmd->add_option("--hosts", o.hosts_file, "place the processes on hosts (hosts.yaml, docs/deployment.md)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--print-commands", o.print_commands,
+                "with --hosts: print the command to start on each host instead of starting them");
   cmd->add_option("--debug-publish-jitter-us", o.debug_jitter_us,
                   "debug: random delay up to N µs before each state publication (determinism tests)");
   cmd->add_option("--start-order", o.start_order, "process start order (determinism tests)")
@@ -488,19 +664,33 @@ int run_command(const RunCommandOptions& o) {
   ov.realtime_factor = o.realtime;
   ov.domain_id = o.domain_id;
   ov.debug_publish_jitter_us = o.debug_jitter_us;
-  if (o.transport == "shm") ov.transport = Transport::kShm;
-  if (o.transport == "udp-localhost") ov.transport = Transport::kUdpLocalhost;
-  if (o.transport == "udp") ov.transport = Transport::kUdp;
+  if (!o.transport.empty()) ov.transport = parse_transport(o.transport);
+  ov.interface = o.interface;
+  ov.discovery_server = o.discovery_server;
+  if (o.no_shared_memory) ov.shared_memory = false;
+  if (o.secure) ov.security = true;
   Scenario sc;
+  std::optional<HostPlan> plan;
   try {
     sc = load_scenario(o.scenario, ov);
+    if (!o.hosts_file.empty()) {
+      plan = load_host_plan(o.hosts_file, sc);
+      // Across hosts: no multicast, one discovery server (the launcher's unless an address is given).
+      TransportOptions& t = sc.run.transport;
+      if (t.kind != Transport::kLan && t.kind != Transport::kUdp) t.kind = Transport::kDiscoveryServer;
+      if (!plan->shared_memory) t.shared_memory = false;
+    }
   } catch (const ScenarioError& e) {
     std::cerr << e.what() << std::endl;
     return 2;
   }
+  if (o.print_commands && !plan) {
+    std::cerr << "constellation: --print-commands goes with --hosts" << std::endl;
+    return 2;
+  }
   RunCommandOptions eff = o;
   if (!eff.domain_id) eff.domain_id = sc.run.domain_id;
-  Launcher launcher(eff, std::move(sc));
+  Launcher launcher(eff, std::move(sc), std::move(plan));
   return launcher.run();
 }
 

@@ -88,6 +88,7 @@ class RecorderService {
     po.domain_id = sc.run.domain_id;
     po.transport = sc.run.transport;
     po.name = dds::participant_name("recorder-tap", o.run_id);
+    dds::set_security(po, sc, "recorder");
     po.expected_participants = static_cast<int>(sc.satellites.size()) + 8;
     po.shm_port_queue_capacity = 8192;
     tap_ = std::make_unique<RunTap>(

@@ -25,7 +25,8 @@ std::string write_run_summary(const Scenario& sc, const RunOutcome& out, const s
   j["startup_wall_seconds"] = out.startup_wall_s;
   j["sim_seconds_per_wall_second"] =
       out.wall_s > 0 ? static_cast<double>(out.steps_done) * sc.step_s / out.wall_s : 0.0;
-  j["transport"] = to_string(sc.run.transport);
+  j["transport"] = to_string(sc.run.transport.kind);
+  j["security"] = sc.run.security;
   j["realtime_factor"] = sc.run.realtime_factor;
   j["integrator"] = to_string(sc.integrator.method);
   std::map<std::string, Digest32> digests;

@@ -61,7 +61,7 @@ TEST(ScenarioLoader, DefaultScenario) {
   EXPECT_EQ(sc.step_s, 1);
   EXPECT_EQ(sc.duration_s, 5400);
   EXPECT_EQ(sc.steps(), 5400u);
-  EXPECT_EQ(sc.run.transport, Transport::kShm);
+  EXPECT_EQ(sc.run.transport.kind, Transport::kShm);
   EXPECT_EQ(sc.run.realtime_factor, 0);
   EXPECT_EQ(sc.environment.atmosphere.kind, AtmosphereKind::kExponential);
   EXPECT_EQ(sc.environment.magnetic, MagneticFieldKind::kTiltedDipole);
@@ -138,7 +138,7 @@ TEST(ScenarioLoader, DefaultsFollowModelsMd) {
   EXPECT_EQ(sc.integrator.rtol, 1e-11);
   EXPECT_EQ(sc.integrator.max_step_s, 0);
   EXPECT_EQ(sc.run.domain_id, 0);
-  EXPECT_EQ(sc.run.transport, Transport::kShm);
+  EXPECT_EQ(sc.run.transport.kind, Transport::kShm);
   EXPECT_EQ(sc.run.realtime_factor, 0);
   EXPECT_EQ(sc.run.grant_window_steps, 10);
   EXPECT_EQ(sc.run.seed, 1u);
@@ -234,7 +234,7 @@ satellites:
   EXPECT_EQ(sc.integrator.atol_velocity_m_s, 1e-8);
   EXPECT_EQ(sc.integrator.max_step_s, 30);
   EXPECT_EQ(sc.run.domain_id, 42);
-  EXPECT_EQ(sc.run.transport, Transport::kUdpLocalhost);
+  EXPECT_EQ(sc.run.transport.kind, Transport::kUdpLocalhost);
   EXPECT_EQ(sc.run.realtime_factor, 2.5);
   EXPECT_EQ(sc.run.grant_window_steps, 4);
   EXPECT_EQ(sc.run.seed, 18446744073709551615ull);
@@ -279,7 +279,7 @@ TEST(ScenarioLoader, OverridesApplyAfterLoading) {
   EXPECT_EQ(sc.run.realtime_factor, 10);
   EXPECT_EQ(sc.run.domain_id, 7);
   EXPECT_EQ(sc.run.debug_publish_jitter_us, 2000);
-  EXPECT_EQ(sc.run.transport, Transport::kUdp);
+  EXPECT_EQ(sc.run.transport.kind, Transport::kUdp);
 }
 
 TEST(ScenarioLoader, OverrideDurationAcceptsRoundingNoise) {

@@ -1,8 +1,9 @@
 <?xml version="1.0" encoding="UTF-8" ?>
-<!-- Fast DDS profile: UDPv4 on 127.0.0.1 only plus SHM, unicast discovery, no multicast (TOOLCHAIN.md §2, §9).
-     The simulator sets the same in code for `--transport udp-localhost`; this file is for other DDS tools
-     (fastdds, a user's own subscriber) that must see a run without leaving loopback:
-       FASTRTPS_DEFAULT_PROFILES_FILE=deploy/profiles/localhost-udp.xml  <tool> -->
+<!-- Profile `local`: SHM plus UDPv4 on 127.0.0.1 only, unicast discovery, no multicast anywhere
+     (TOOLCHAIN.md §2, §9; docs/deployment.md). The simulator sets the same in code for `--transport local`;
+     this file is for other DDS tools (fastdds, a user's own subscriber) that must see a run without leaving
+     loopback:  FASTRTPS_DEFAULT_PROFILES_FILE=deploy/profiles/local.xml  <tool>
+     tests/dds/transport_profiles_test.cpp checks that it says what the code does. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
@@ -13,15 +14,15 @@
         <maxInitialPeersRange>100</maxInitialPeersRange>
       </transport_descriptor>
       <transport_descriptor>
-        <transport_id>shm</transport_id>
+        <transport_id>shm_local</transport_id>
         <type>SHM</type>
       </transport_descriptor>
     </transport_descriptors>
-    <participant profile_name="localhost_only" is_default_profile="true">
+    <participant profile_name="local" is_default_profile="true">
       <rtps>
         <userTransports>
           <transport_id>udp_localhost</transport_id>
-          <transport_id>shm</transport_id>
+          <transport_id>shm_local</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
