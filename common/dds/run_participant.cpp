@@ -115,7 +115,9 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts) {
       unicast_discovery_on(q, self, false);
       const Ipv4Endpoint server = parse_ipv4_endpoint(t.discovery_server);
       auto& disc_cfg = q.wire_protocol().builtin.discovery_config;
-      disc_cfg.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+      disc_cfg.discoveryProtocol = opts.discover_every_endpoint
+                                       ? eprosima::fastrtps::rtps::DiscoveryProtocol_t::SUPER_CLIENT
+                                       : eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
       eprosima::fastrtps::rtps::RemoteServerAttributes srv;
       eprosima::fastrtps::rtps::get_server_client_default_guidPrefix(kDiscoveryServerId, srv.guidPrefix);
       srv.metatrafficUnicastLocatorList.push_back(udp_locator(server.address, server.port));

@@ -33,6 +33,9 @@ struct ParticipantOptions {
   // SHM: messages this participant's port queues before a sender must drop and repair (0 = Fast DDS's 512).
   // The recorder, which hears every writer, takes a deep one.
   std::uint32_t shm_port_queue_capacity = 0;
+  // A tap that creates its readers for the writers it discovers (the recorder): with a discovery server, a
+  // plain CLIENT hears only of endpoints matching its own, so this one is a SUPER_CLIENT and hears of all.
+  bool discover_every_endpoint = false;
   // DDS Security (dds/security_qos.h): the run's PKI directory and this participant's identity in it.
   std::string security_dir;
   std::string security_identity;  // empty: no DDS Security

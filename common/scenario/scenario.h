@@ -205,6 +205,14 @@ struct FormationSpec {
 // FASTRTPS_DEFAULT_PROFILES_FILE.
 enum class Transport { kShm, kUdpLocalhost, kUdp, kLocal, kLan, kDiscoveryServer };
 
+// The transport a run uses once security is on. Measured with Fast DDS 2.9.1: secure participants on the
+// SHM transport alone never complete their handshakes across processes (in one process they match, through
+// intra-process delivery); with UDP on 127.0.0.1 beside SHM they do, and the data still goes through SHM.
+// A secure run on shm is therefore local.
+inline Transport transport_with_security(Transport kind, bool secure) {
+  return secure && kind == Transport::kShm ? Transport::kLocal : kind;
+}
+
 struct TransportOptions {
   Transport kind = Transport::kShm;
   // lan, discovery-server: the interface DDS binds to, by name (eth0) or IPv4 address. Empty: 127.0.0.1.

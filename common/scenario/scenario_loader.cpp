@@ -1083,6 +1083,7 @@ void apply_overrides(Scenario& sc, const ScenarioOverrides& o) {
     sc.run.security = true;
     sc.run.security_dir = *o.security_dir;
   }
+  sc.run.transport.kind = transport_with_security(sc.run.transport.kind, sc.run.security);
 }
 
 }  // namespace

@@ -151,9 +151,15 @@ class Launcher {
     fs::create_directories(out_dir_ + "/logs");
     out_dir_ = fs::canonical(out_dir_).string();
     start_shutdown_watch([this](int) { wake_.set_trigger_value(true); });
+    try {
+      // Before the reaper starts: its waitpid(-1) would otherwise collect the openssl children.
+      if (sc_.run.security) prepare_security();
+    } catch (const std::exception& e) {
+      std::cerr << "constellation: " << e.what() << std::endl;
+      return 1;
+    }
     reaper_.start();
     try {
-      if (sc_.run.security) prepare_security();
       start_discovery_server();
       if (o_.print_commands) {
         start_processes();

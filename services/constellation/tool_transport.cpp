@@ -33,6 +33,7 @@ void apply_tool_transport(const ToolTransportOptions& o, dds::ParticipantOptions
     throw std::runtime_error("--transport lan needs --interface NAME");
   }
   if (!o.security_dir.empty()) {
+    po.transport.kind = transport_with_security(po.transport.kind, true);
     po.security_dir = o.security_dir;
     po.security_identity = o.identity;
   }

@@ -91,6 +91,7 @@ class RecorderService {
     dds::set_security(po, sc, "recorder");
     po.expected_participants = static_cast<int>(sc.satellites.size()) + 8;
     po.shm_port_queue_capacity = 8192;
+    po.discover_every_endpoint = true;  // it learns the topics from the writers it discovers
     tap_ = std::make_unique<RunTap>(
         po, o.run_id, [this](const TappedTopic& t) { return sink_->add_topic(t); },
         [this](int ch, const std::vector<std::uint8_t>& b) {
