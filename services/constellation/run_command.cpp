@@ -26,6 +26,7 @@
 #include "dds/run_participant.h"
 #include "dds/topic_names.h"
 #include "process/child_process.h"
+#include "process/shm_leftovers.h"
 #include "process/shutdown_signal.h"
 #include "recording/mcap_reader.h"
 #include "recording_commands.h"
@@ -286,11 +287,20 @@ class Launcher {
         std::count_if(children_.begin(), children_.end(), [](const ChildProcess& c) { return !c.infrastructure; }));
   }
 
+  void close_progress_reader() {
+    if (status_reader_ != nullptr) waitset_.detach_condition(status_reader_->get_statuscondition());
+    status_reader_ = nullptr;
+    dds_.reset();
+  }
+
   // A process killed by a signal leaves its Fast DDS shared-memory segments in /dev/shm; `fastdds shm clean`
   // removes the segments that no live process holds (TOOLCHAIN.md §2).
   void clean_shared_memory(const std::vector<ChildProcess>& failed) {
     const bool killed = std::any_of(failed.begin(), failed.end(), [](const ChildProcess& c) { return c.signaled; });
     if (!killed || plan_) return;
+    // The launcher's own participant first: leaving, it writes to the ports of the participants it knew,
+    // and the SHM transport would create the dead one's port again.
+    close_progress_reader();
     try {
       children_.push_back(spawn_child("shm-clean", {"fastdds", "shm", "clean"}, log_path_of("shm-clean")));
       children_.back().infrastructure = true;
@@ -298,6 +308,12 @@ class Launcher {
       wait_children(10.0);
     } catch (const std::exception& e) {
       std::cerr << "constellation: could not clean shared memory: " << e.what() << std::endl;
+    }
+    // The killed process's own ports, which `fastdds shm clean` leaves (shm_leftovers.h).
+    const auto removed = remove_unmapped_shm_ports(sc_.run.domain_id);
+    if (!removed.empty() && !o_.quiet) {
+      std::cerr << "constellation: removed " << removed.size() << " shared-memory port files of domain "
+                << sc_.run.domain_id << " left by the killed process" << std::endl;
     }
   }
 

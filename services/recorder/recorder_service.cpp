@@ -92,10 +92,12 @@ class RecorderService {
     po.expected_participants = static_cast<int>(sc.satellites.size()) + 8;
     po.shm_port_queue_capacity = 8192;
     po.discover_every_endpoint = true;  // it learns the topics from the writers it discovers
+    std::set<std::string> run_processes = expected_;
+    run_processes.insert("recorder");
     tap_ = std::make_unique<RunTap>(
-        po, o.run_id, [this](const TappedTopic& t) { return sink_->add_topic(t); },
-        [this](int ch, const std::vector<std::uint8_t>& b) {
-          if (sink_->add_sample(ch, b)) node_.trigger_wake();  // confirm progress at once (back-pressure)
+        po, o.run_id, run_processes, [this](const TappedTopic& t) { return sink_->add_topic(t); },
+        [this](int ch, const std::vector<std::uint8_t>& b, bool from_run) {
+          if (sink_->add_sample(ch, b, from_run)) node_.trigger_wake();  // confirm progress at once (back-pressure)
         },
         [this](int ch, int count) { sink_->add_loss(ch, count); }, &node_.wake());
 
@@ -236,6 +238,7 @@ class RecorderService {
       end["superseded_before_delivery." + topic] =
           std::to_string(n);  // keep-last state: only the latest matters
     }
+    end["samples_from_outside_the_run"] = std::to_string(sink_->foreign_samples());
     sink_->add_metadata("run_end", end);
     sink_->close();
     const std::uint64_t held = sink_->held_state_step();
@@ -243,6 +246,10 @@ class RecorderService {
               << opts_.out_file << std::endl;
     for (const auto& [topic, n] : sink_->counts_by_topic())
       std::cout << "recorder:   " << topic << ": " << n << std::endl;
+    if (sink_->foreign_samples() > 0) {
+      std::cout << "recorder:   of them from participants outside the run: " << sink_->foreign_samples()
+                << std::endl;
+    }
     publish_progress(code == 0 ? constellation::PROC_FINISHED : constellation::PROC_FAILED, held,
                      code == 0 ? opts_.out_file : outcome);
     return code;

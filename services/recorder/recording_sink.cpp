@@ -85,17 +85,22 @@ void RecordingSink::track(const Channel& c, const std::string& instance, std::ui
   *last = static_cast<std::int64_t>(step);
 }
 
-bool RecordingSink::add_sample(int channel, const std::vector<std::uint8_t>& bytes) {
+bool RecordingSink::add_sample(int channel, const std::vector<std::uint8_t>& bytes, bool from_run) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (closed_) return false;
   Channel& c = channels_.at(static_cast<std::size_t>(channel));
   std::string instance;
   std::uint64_t step = 0;
   std::uint64_t t_ns = latest_time_ns_;
-  try {
-    t_ns = inspect(c, bytes, &instance, &step);
-  } catch (const std::exception& e) {
-    if (error_.empty()) error_ = "undecodable sample on " + c.topic + ": " + e.what();
+  if (!from_run) {
+    // Recorded as it crossed the wire, at the current log time; never decoded into the completeness checks.
+    ++foreign_samples_;
+  } else {
+    try {
+      t_ns = inspect(c, bytes, &instance, &step);
+    } catch (const std::exception& e) {
+      if (error_.empty()) error_ = "undecodable sample on " + c.topic + ": " + e.what();
+    }
   }
   if (!chunk_open_) {
     chunk_started_ = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 // telemetry) and checks that none skips a step; the lowest of them is what the recorder confirms to the
 // supervisor.
 #pragma once
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -40,7 +41,9 @@ class RecordingSink {
 
   int add_topic(const TappedTopic& t);  // returns the channel id
   // Any thread. True when the held state step advanced by notify_every_steps (or reached the end) with it.
-  bool add_sample(int channel, const std::vector<std::uint8_t>& bytes);
+  // from_run false (a writer outside the run, an impostor): written, but not part of the gap checks.
+  bool add_sample(int channel, const std::vector<std::uint8_t>& bytes, bool from_run = true);
+  std::uint64_t foreign_samples() const { return foreign_samples_; }
   // Samples the middleware says are gone: an error on reproducible topics (a hole in the recording); on
   // keep-last state topics marked not reproducible (process status) only counted.
   void add_loss(int channel, int count);
@@ -85,6 +88,7 @@ class RecordingSink {
   std::map<std::string, std::int64_t> last_stream_step_;  // "topic [key]" -> last step of other streams
   std::map<std::string, std::int64_t> stream_stride_;     // strided streams (stride_steps) by stream key
   std::uint64_t latest_time_ns_ = 0;
+  std::atomic<std::uint64_t> foreign_samples_{0};  // from writers outside the run
   std::int64_t notified_step_ = -1;
   std::chrono::steady_clock::time_point chunk_started_;
   bool chunk_open_ = false;

@@ -70,7 +70,8 @@ class RunTap::TopicReader : public fdds::DataReaderListener {
       fdds::SampleInfoSeq infos;
       if (r->take(data, infos, 1024) != ReturnCode_t::RETCODE_OK) return;
       for (fdds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
-        if (infos[i].valid_data) tap_.on_sample_(channel_, data[i].bytes);
+        if (!infos[i].valid_data) continue;
+        tap_.on_sample_(channel_, data[i].bytes, tap_.from_run(infos[i].sample_identity.writer_guid().guidPrefix));
       }
       r->return_loan(data, infos);
     }
@@ -90,9 +91,10 @@ class RunTap::TopicReader : public fdds::DataReaderListener {
   int channel_;
 };
 
-RunTap::RunTap(const dds::ParticipantOptions& opts, const std::string& run_id, TopicCallback on_topic,
-               SampleCallback on_sample, LossCallback on_loss, fdds::GuardCondition* wake)
+RunTap::RunTap(const dds::ParticipantOptions& opts, const std::string& run_id, std::set<std::string> run_processes,
+               TopicCallback on_topic, SampleCallback on_sample, LossCallback on_loss, fdds::GuardCondition* wake)
     : run_id_(run_id),
+      run_processes_(std::move(run_processes)),
       on_topic_(std::move(on_topic)),
       on_sample_(std::move(on_sample)),
       on_loss_(std::move(on_loss)),
@@ -113,9 +115,18 @@ bool RunTap::in_run(const std::vector<std::string>& partitions) const {
 void RunTap::on_participant_discovery(fdds::DomainParticipant*, ParticipantDiscoveryInfo&& info) {
   if (info.status != ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
   const std::string proc = dds::process_of_participant(info.info.m_participantName.to_string(), run_id_);
-  if (proc.empty()) return;
   std::lock_guard<std::mutex> lock(mutex_);
+  if (!run_processes_.count(proc) || !claimed_.insert(proc).second) {
+    foreign_.insert(info.info.m_guid.guidPrefix);
+    return;
+  }
   process_of_prefix_[info.info.m_guid.guidPrefix] = proc;
+}
+
+// A writer not yet discovered counts as the run's: its participant's discovery can trail its first samples.
+bool RunTap::from_run(const eprosima::fastrtps::rtps::GuidPrefix_t& writer) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return foreign_.count(writer) == 0;
 }
 
 void RunTap::on_publisher_discovery(fdds::DomainParticipant*, WriterDiscoveryInfo&& info) {

@@ -37,12 +37,16 @@ class RunTap : public fdds::DomainParticipantListener {
   // on_topic runs on the caller of create_pending_readers() and returns the sink's channel id of the topic;
   // on_sample runs on DDS receive threads (concurrently for different topics).
   using TopicCallback = std::function<int(const TappedTopic&)>;
-  using SampleCallback = std::function<void(int channel, const std::vector<std::uint8_t>& bytes)>;
+  // from_run: false when the writer's participant is not one of the run's processes (another name, or an
+  // impostor: a second participant claiming a process's name). Such samples are recorded, never trusted.
+  using SampleCallback =
+      std::function<void(int channel, const std::vector<std::uint8_t>& bytes, bool from_run)>;
   // A reader was told samples are gone (a keep-last writer replaced them before they were acknowledged).
   using LossCallback = std::function<void(int channel, int count)>;
 
-  RunTap(const dds::ParticipantOptions& opts, const std::string& run_id, TopicCallback on_topic,
-         SampleCallback on_sample, LossCallback on_loss, fdds::GuardCondition* wake);
+  // run_processes: the process names of the run whose writers are trusted (the first participant of each).
+  RunTap(const dds::ParticipantOptions& opts, const std::string& run_id, std::set<std::string> run_processes,
+         TopicCallback on_topic, SampleCallback on_sample, LossCallback on_loss, fdds::GuardCondition* wake);
   ~RunTap() override;
 
   // Creates the readers of topics discovered since the last call (not from the discovery callback: Fast DDS
@@ -60,8 +64,10 @@ class RunTap : public fdds::DomainParticipantListener {
   class TopicReader;
   bool in_run(const std::vector<std::string>& partitions) const;
   void matched(const fdds::SubscriptionMatchedStatus& s);
+  bool from_run(const eprosima::fastrtps::rtps::GuidPrefix_t& writer) const;
 
   std::string run_id_;
+  std::set<std::string> run_processes_;
   TopicCallback on_topic_;
   SampleCallback on_sample_;
   LossCallback on_loss_;
@@ -70,7 +76,9 @@ class RunTap : public fdds::DomainParticipantListener {
   mutable std::mutex mutex_;
   std::map<std::string, TappedTopic> pending_;  // discovered, no reader yet
   std::set<std::string> known_topics_;          // pending or read
-  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> process_of_prefix_;
+  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> process_of_prefix_;  // first claim wins
+  std::set<std::string> claimed_;
+  std::set<eprosima::fastrtps::rtps::GuidPrefix_t> foreign_;  // participants that are not the run's
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::set<eprosima::fastrtps::rtps::GUID_t>> matched_;
   std::vector<std::unique_ptr<TopicReader>> readers_;
 };

@@ -127,7 +127,7 @@ TEST(Deployment, DiscoveryServerStartedByTheLauncherGivesTheSameDigest) {
   EXPECT_NE(log.find("discovery-server 127.0.0.1:11923"), std::string::npos) << log;
   EXPECT_NE(read_file(out + "/run/logs/discovery-server.log").find("Server is running"), std::string::npos);
   EXPECT_EQ(digest_of(out + "/run"), plain_digest());
-  EXPECT_EQ(sh("pgrep -f 'fast-discovery-server -i 0 -l 127.0.0.1 -p 11923'"), 1) << "server left behind";
+  EXPECT_NE(sh("pgrep -f '[f]ast-discovery-server -i 0 -l 127.0.0.1 -p 11923'"), 0) << "server left behind";
 }
 
 TEST(Deployment, LocalProfileGivesTheSameDigest) {

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <regex>
 #include <set>
 #include <thread>
 
@@ -20,6 +21,7 @@
 
 #include "ProcessStatusPubSubTypes.h"
 #include "cli_process.h"
+#include "process/shm_leftovers.h"
 #include "dds/qos_profiles.h"
 #include "dds/run_participant.h"
 #include "dds/topic_names.h"
@@ -66,16 +68,39 @@ std::set<std::string> shm_files() {
   return out;
 }
 
-// Files of /dev/shm that some live process maps (a segment in use is not a leftover).
-std::set<std::string> mapped_shm_files() {
+// Files of /dev/shm that the given processes map now.
+std::set<std::string> shm_files_of(const std::vector<pid_t>& pids) {
   std::set<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
-    std::ifstream maps(e.path() / "maps");
+  for (pid_t p : pids) {
+    std::ifstream maps("/proc/" + std::to_string(p) + "/maps");
     std::string line;
     while (std::getline(maps, line)) {
       const auto at = line.find("/dev/shm/");
       if (at != std::string::npos) out.insert(line.substr(at + 9, line.find(' ', at) - at - 9));
     }
+  }
+  return out;
+}
+
+// This run's Fast DDS files left in /dev/shm: the ports of its domain and the segments its processes mapped
+// (with their _el locks), when nothing uses them any more — not mapped by a live process and, for a lock,
+// without its segment. Other tests' files (parallel trials) are not looked at.
+std::vector<std::string> leftovers(const std::set<std::string>& before, const std::set<std::string>& ours,
+                                   int domain) {
+  const std::regex port(R"((?:sem\.)?fastrtps_port(\d+).*)");
+  const long first_port = 7400 + 250L * domain;
+  const std::set<std::string> mapped = mapped_shm_files();
+  std::vector<std::string> out;
+  for (const auto& f : shm_files()) {
+    if (before.count(f) || mapped.count(f)) continue;
+    const bool lock = f.size() > 3 && f.compare(f.size() - 3, 3, "_el") == 0;
+    const std::string base = lock ? f.substr(0, f.size() - 3) : f;
+    std::smatch m;
+    const bool our_port = std::regex_match(f, m, port) && std::stol(m[1].str()) >= first_port &&
+                          std::stol(m[1].str()) < first_port + 250;
+    if (!our_port && !ours.count(base)) continue;
+    if (lock && std::filesystem::exists("/dev/shm/" + base)) continue;
+    out.push_back(f);
   }
   return out;
 }
@@ -125,6 +150,7 @@ void run_trial(const Trial& t, int domain, int index) {
       victim = p;
   }
   ASSERT_GT(victim, 0);
+  const std::set<std::string> shm_ours = shm_files_of(kids);
   const auto killed_at = std::chrono::steady_clock::now();
   ASSERT_EQ(kill(victim, SIGKILL), 0);
   wait_cli(r, 30);
@@ -141,11 +167,7 @@ void run_trial(const Trial& t, int domain, int index) {
   EXPECT_EQ(summary["failure"].value("process", ""), t.kind) << summary.dump(2);
   EXPECT_EQ(summary["failure"].value("signal", 0), 9);
   for (pid_t p : kids) EXPECT_FALSE(alive(p)) << "left behind: " << p << " " << process_name(p);
-  const std::set<std::string> mapped = mapped_shm_files();
-  for (const auto& f : shm_files()) {
-    if (!shm_before.count(f) && !mapped.count(f) && f.rfind("sem.", 0) != 0)
-      ADD_FAILURE() << "left in /dev/shm: " << f;
-  }
+  for (const auto& f : leftovers(shm_before, shm_ours, domain)) ADD_FAILURE() << "left in /dev/shm: " << f;
   // Every state before the kill is in the recording (it reads even when the recorder was killed).
   const auto states = recorded_states(out + "/run/recording.mcap");
   const std::uint64_t flushed_lag = t.kind == "recorder" ? static_cast<std::uint64_t>(2 * kStepsPerWallSecond) : 0;

@@ -1,0 +1,61 @@
+// Leftover Fast DDS shared-memory ports of a domain — see shm_leftovers.h.
+#include "process/shm_leftovers.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+namespace cs {
+
+std::set<std::string> mapped_shm_files() {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    std::ifstream maps(e.path() / "maps");
+    std::string line;
+    while (std::getline(maps, line)) {
+      const auto at = line.find("/dev/shm/");
+      if (at == std::string::npos) continue;
+      std::string name = line.substr(at + 9);
+      if (const auto sp = name.find(' '); sp != std::string::npos) name.resize(sp);  // " (deleted)"
+      out.insert(name);
+    }
+  }
+  return out;
+}
+
+namespace {
+// A data segment's lock file whose segment is gone (`fastdds shm clean` removed it) and that is not brand
+// new (a participant being created makes the lock an instant before the segment).
+bool orphan(const std::filesystem::path& lock, const std::string& segment) {
+  std::error_code ec;
+  if (std::filesystem::exists(lock.parent_path() / segment, ec)) return false;
+  const auto age = std::filesystem::file_time_type::clock::now() - std::filesystem::last_write_time(lock, ec);
+  return !ec && age > std::chrono::seconds(1);
+}
+}  // namespace
+
+std::vector<std::string> remove_unmapped_shm_ports(int domain_id, const std::string& dir) {
+  const long first = 7400 + 250L * domain_id;
+  static const std::regex port_file(R"((?:sem\.)?fastrtps_port(\d+)(?:_mutex|_sl|_el)?)");
+  static const std::regex orphan_lock(R"((fastrtps_[0-9a-f]{16})_el)");
+  const std::set<std::string> mapped = mapped_shm_files();
+  std::vector<std::string> removed;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    std::smatch m;
+    if (std::regex_match(name, m, orphan_lock) && orphan(e.path(), m[1].str())) {
+      if (std::filesystem::remove(e.path(), ec)) removed.push_back(name);
+      continue;
+    }
+    if (!std::regex_match(name, m, port_file)) continue;
+    const long port = std::stol(m[1].str());
+    if (port < first || port >= first + 250 || mapped.count(name)) continue;
+    if (std::filesystem::remove(e.path(), ec)) removed.push_back(name);
+  }
+  return removed;
+}
+
+}  // namespace cs

@@ -1,0 +1,20 @@
+// Fast DDS shared-memory ports a killed process leaves in /dev/shm (issue 7, "no shared-memory segment is
+// left behind"). `fastdds shm clean` removes the data segments of dead processes but, measured with 2.9.1,
+// not the port segments (fastrtps_port<N>, sem.fastrtps_port<N>_mutex) of a participant killed with -9.
+// A port of DDS domain d is numbered 7400 + 250 d + offset (offset < 250, the RTPS port mapping); once no
+// live process maps it, nothing can use it again and it is removed.
+#pragma once
+#include <set>
+#include <string>
+#include <vector>
+
+namespace cs {
+
+// Files under /dev/shm that a live process maps (from /proc/*/maps).
+std::set<std::string> mapped_shm_files();
+
+// Removes the unmapped port files of one domain from `dir` (default /dev/shm), and the lock files
+// (fastrtps_<id>_el) whose data segment is gone, which the clean leaves too; returns the names removed.
+std::vector<std::string> remove_unmapped_shm_ports(int domain_id, const std::string& dir = "/dev/shm");
+
+}  // namespace cs
