@@ -44,6 +44,9 @@ void add_shm(fdds::DomainParticipantQos& q, const ParticipantOptions& opts) {
 void add_udp(fdds::DomainParticipantQos& q, const std::string& address, int initial_peers_range) {
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList.push_back(address);
+  // Fast DDS sends to a peer on this host's own address through loopback: without 127.0.0.1 allowed too,
+  // processes on one host bound to a network address never reach each other (measured, 2.9.1).
+  if (address != "127.0.0.1") udp->interfaceWhiteList.push_back("127.0.0.1");
   if (initial_peers_range > 0) udp->maxInitialPeersRange = static_cast<uint32_t>(initial_peers_range);
   q.transport().user_transports.push_back(udp);
 }

@@ -11,7 +11,8 @@
       <transport_descriptor>
         <transport_id>udp_lan</transport_id>
         <type>UDPv4</type>
-        <interfaceWhiteList><address>192.168.1.10</address></interfaceWhiteList>
+        <!-- 127.0.0.1 too: Fast DDS reaches peers on this host's own address through loopback -->
+        <interfaceWhiteList><address>192.168.1.10</address><address>127.0.0.1</address></interfaceWhiteList>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>shm_lan</transport_id>

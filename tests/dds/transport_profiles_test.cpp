@@ -80,7 +80,7 @@ TEST(TransportProfiles, DiscoveryServerXmlMatchesTheCode) {
 
 TEST(TransportProfiles, LanAndShmXmlLoad) {
   const auto lan = from_xml("lan.xml", "lan");
-  EXPECT_EQ(udp_whitelist(lan), std::vector<std::string>{"192.168.1.10"});
+  EXPECT_EQ(udp_whitelist(lan), (std::vector<std::string>{"192.168.1.10", "127.0.0.1"}));
   auto* f = fdds::DomainParticipantFactory::get_instance();
   EXPECT_EQ(f->load_XML_profiles_file(kProfiles + "shm-only.xml"), ReturnCode_t::RETCODE_OK);
 }

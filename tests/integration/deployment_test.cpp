@@ -187,8 +187,15 @@ void run_across_namespaces(const std::string& name, const std::string& domain, b
   ASSERT_EQ(r.exit_code, 0) << log;
   EXPECT_NE(log.find("hosts from"), std::string::npos) << log;
   EXPECT_EQ(digest_of(out + "/run"), plain_digest()) << log;
-  // The satellites really were in their namespaces: their participants bound the namespace's address.
-  EXPECT_NE(read_file(out + "/run/logs/satellite-polar.log").size(), 0u);
+  // The satellites really were in their namespaces: each process binds only its host's address (SHM off),
+  // which exists nowhere else — a satellite started outside its namespace fails at once ("no interface").
+  CliRun plan = run_cli({"run", kDefault, "--out", out + "/plan", "--domain", domain, "--hosts", hosts, "--print-commands"},
+                        out + "/plan.txt", 30);
+  const std::string commands = read_file(out + "/plan.txt");
+  const auto host_b = commands.find("# on host host-b");
+  ASSERT_NE(host_b, std::string::npos) << commands;
+  EXPECT_NE(commands.find("--interface " + net.address(3), host_b), std::string::npos) << commands;
+  EXPECT_NE(commands.find("--id polar", host_b), std::string::npos) << commands;
   std::cout << "[ netns ] " << name << ": " << r.seconds << " s wall for " << kDuration << " steps\n";
 }
 
