@@ -28,8 +28,8 @@ std::string ipv4_of_interface(const std::string& name_or_address) {
   if (found.empty()) {
     std::string all;
     for (const auto& s : seen) all += (all.empty() ? "" : ", ") + s;
-    throw std::runtime_error("no IPv4 interface or address '" + name_or_address + "' on this host (it has: " +
-                             all + ")");
+    throw std::runtime_error("no IPv4 interface or address '" + name_or_address +
+                             "' on this host (it has: " + all + ")");
   }
   return found;
 }
@@ -37,8 +37,8 @@ std::string ipv4_of_interface(const std::string& name_or_address) {
 Ipv4Endpoint parse_ipv4_endpoint(const std::string& text) {
   unsigned a = 0, b = 0, c = 0, d = 0, port = 0;
   char tail = 0;
-  if (std::sscanf(text.c_str(), "%u.%u.%u.%u:%u%c", &a, &b, &c, &d, &port, &tail) != 5 || a > 255 || b > 255 ||
-      c > 255 || d > 255 || port == 0 || port > 65535) {
+  if (std::sscanf(text.c_str(), "%u.%u.%u.%u:%u%c", &a, &b, &c, &d, &port, &tail) != 5 || a > 255 ||
+      b > 255 || c > 255 || d > 255 || port == 0 || port > 65535) {
     throw std::runtime_error("expected IPV4:PORT such as 10.0.0.1:11811, got '" + text + "'");
   }
   return {std::to_string(a) + "." + std::to_string(b) + "." + std::to_string(c) + "." + std::to_string(d),

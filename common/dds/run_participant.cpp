@@ -108,7 +108,8 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts) {
       // No multicast: every participant is a client of the run's discovery server (TOOLCHAIN.md §3).
       if (t.discovery_server == "auto") {
         throw std::runtime_error(
-            "transport discovery-server with discovery_server auto: the launcher resolves it; started by hand, "
+            "transport discovery-server with discovery_server auto: the launcher resolves it; started by "
+            "hand, "
             "give --discovery-server IPV4:PORT");
       }
       const std::string self = ipv4_of_interface(t.interface);

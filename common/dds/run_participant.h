@@ -23,7 +23,7 @@ namespace fdds = eprosima::fastdds::dds;
 
 struct ParticipantOptions {
   int domain_id = 0;
-  TransportOptions transport;  // profile and its settings (scenario run.transport*)
+  TransportOptions transport;      // profile and its settings (scenario run.transport*)
   std::string name;                // participant name, e.g. "satellite/sat-1"
   int expected_participants = 16;  // sizes UDP initial-peer probing on loopback (TOOLCHAIN.md §9)
   // A dead process is noticed by its peers after this long. Not shorter: during the discovery storm of a

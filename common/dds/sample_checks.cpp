@@ -63,8 +63,8 @@ std::string non_finite_field(const constellation::AttitudeCommand& s) {
 
 std::string wrong_sender(const std::string& sender, const std::string& owner) {
   if (sender == owner) return "";
-  return "sent by " + (sender.empty() ? std::string("a participant outside the run") : sender) +
-         ", not by " + owner;
+  return "sent by " + (sender.empty() ? std::string("a participant outside the run") : sender) + ", not by " +
+         owner;
 }
 
 std::string StepSequence::accept(std::uint64_t step) {

@@ -1,6 +1,7 @@
 // Checks of received samples that the lock-step relies on (issue 7, "hostile DDS samples"): every field a
 // service uses must be finite, the sample must come from the process that owns its key and carry the step
-// the receiver expects. Each returns "" when the sample is acceptable, else why not (for the rejection event).
+// the receiver expects. Each returns "" when the sample is acceptable, else why not (for the rejection
+// event).
 #pragma once
 #include <cstdint>
 #include <string>

@@ -30,8 +30,9 @@ std::string security_identity_of(const std::string& process_name) {
 void set_security(ParticipantOptions& opts, const Scenario& sc, const std::string& process_name) {
   if (!sc.run.security) return;
   if (sc.run.security_dir.empty()) {
-    throw std::runtime_error("the scenario has security on: give the run's PKI with --security-dir (made by "
-                             "`constellation run --secure`)");
+    throw std::runtime_error(
+        "the scenario has security on: give the run's PKI with --security-dir (made by "
+        "`constellation run --secure`)");
   }
   opts.security_dir = sc.run.security_dir;
   opts.security_identity = security_identity_of(process_name);
@@ -185,7 +186,8 @@ bool ServiceNode::drain_run_control() {
     if (!info.valid_data) continue;
     if (rc.run_id().to_string() != run_id_) continue;
     const std::string from = sender_of(info);
-    if (from != "supervisor") {  // only the supervisor grants; anyone else's "grant" would stall or split the run
+    if (from !=
+        "supervisor") {  // only the supervisor grants; anyone else's "grant" would stall or split the run
       reject_sample(kRunControlTopic, "run control from " + (from.empty() ? "a foreign participant" : from),
                     rc.first_step(), 0.0);
       continue;

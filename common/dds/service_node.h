@@ -92,7 +92,7 @@ class ServiceNode : public fdds::DomainParticipantListener {
   std::set<std::string> present_;
   std::vector<std::string> lost_;
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> process_of_prefix_;  // first claim wins
-  std::set<std::string> claimed_;                                                   // names with an owner
+  std::set<std::string> claimed_;                                                    // names with an owner
   std::set<eprosima::fastrtps::rtps::GuidPrefix_t> foreign_;  // senders found to be outside the run
   std::condition_variable peers_changed_;
   std::atomic<std::uint64_t> rejected_{0};

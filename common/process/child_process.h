@@ -15,8 +15,8 @@ struct ChildProcess {
   int exit_code = -1;  // valid when !running and !signaled
   bool signaled = false;
   int signal = 0;
-  int stop_signal = 15;         // what asks it to stop (SIGTERM; SIGINT for fast-discovery-server)
-  bool infrastructure = false;  // serves the run (discovery server) rather than takes part in it
+  int stop_signal = 15;               // what asks it to stop (SIGTERM; SIGINT for fast-discovery-server)
+  bool infrastructure = false;        // serves the run (discovery server) rather than takes part in it
   std::string describe_exit() const;  // "exited with code 1" / "was killed by signal 9 (Killed)"
 };
 

@@ -8,20 +8,42 @@
 
 namespace cs {
 
+namespace {
+// Adds the /dev/shm files one /proc/<pid>/maps names.
+void add_mapped(const std::filesystem::path& maps_file, std::set<std::string>& out) {
+  std::ifstream maps(maps_file);
+  std::string line;
+  while (std::getline(maps, line)) {
+    const auto at = line.find("/dev/shm/");
+    if (at == std::string::npos) continue;
+    std::string name = line.substr(at + 9);
+    if (const auto sp = name.find(' '); sp != std::string::npos) name.resize(sp);  // " (deleted)"
+    out.insert(name);
+  }
+}
+// Adds the /dev/shm files a process holds open (a descriptor kept without a mapping still uses the file).
+void add_open(const std::filesystem::path& fd_dir, std::set<std::string>& out) {
+  std::error_code ec;
+  for (const auto& fd : std::filesystem::directory_iterator(fd_dir, ec)) {
+    const std::string target = std::filesystem::read_symlink(fd.path(), ec).string();
+    if (!ec && target.rfind("/dev/shm/", 0) == 0) out.insert(target.substr(9));
+  }
+}
+}  // namespace
+
 std::set<std::string> mapped_shm_files() {
   std::set<std::string> out;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
-    std::ifstream maps(e.path() / "maps");
-    std::string line;
-    while (std::getline(maps, line)) {
-      const auto at = line.find("/dev/shm/");
-      if (at == std::string::npos) continue;
-      std::string name = line.substr(at + 9);
-      if (const auto sp = name.find(' '); sp != std::string::npos) name.resize(sp);  // " (deleted)"
-      out.insert(name);
-    }
+    add_mapped(e.path() / "maps", out);
+    add_open(e.path() / "fd", out);
   }
+  return out;
+}
+
+std::set<std::string> shm_files_mapped_by(const std::vector<pid_t>& pids) {
+  std::set<std::string> out;
+  for (pid_t p : pids) add_mapped("/proc/" + std::to_string(p) + "/maps", out);
   return out;
 }
 

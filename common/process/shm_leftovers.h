@@ -4,14 +4,18 @@
 // A port of DDS domain d is numbered 7400 + 250 d + offset (offset < 250, the RTPS port mapping); once no
 // live process maps it, nothing can use it again and it is removed.
 #pragma once
+#include <sys/types.h>
+
 #include <set>
 #include <string>
 #include <vector>
 
 namespace cs {
 
-// Files under /dev/shm that a live process maps (from /proc/*/maps).
+// Files under /dev/shm that a live process maps or holds open (/proc/*/maps, /proc/*/fd), or that the given
+// processes map.
 std::set<std::string> mapped_shm_files();
+std::set<std::string> shm_files_mapped_by(const std::vector<pid_t>& pids);
 
 // Removes the unmapped port files of one domain from `dir` (default /dev/shm), and the lock files
 // (fastrtps_<id>_el) whose data segment is gone, which the clean leaves too; returns the names removed.

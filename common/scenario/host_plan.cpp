@@ -50,7 +50,8 @@ class HostPlanReader {
 
  private:
   void read_hosts(const Value& v) {
-    if (!v.node().IsMap() || v.node().size() == 0) v.fail("expected a mapping of host names, got " + v.found());
+    if (!v.node().IsMap() || v.node().size() == 0)
+      v.fail("expected a mapping of host names, got " + v.found());
     std::vector<std::string> names;
     for (const auto& kv : v.node()) names.push_back(kv.first.Scalar());
     const Map m = v.map(names);
@@ -108,7 +109,8 @@ class HostPlanReader {
     for (const auto& s : sc_.satellites) {
       auto it = named.find(s.id);
       if (it == named.end() && fallback.empty()) {
-        sats.fail("satellite '" + s.id + "' of " + sc_.source_path + " has no host (name it or give default)");
+        sats.fail("satellite '" + s.id + "' of " + sc_.source_path +
+                  " has no host (name it or give default)");
       }
       plan_.host_of_process["satellite/" + s.id] = it != named.end() ? it->second : fallback;
     }
@@ -130,7 +132,8 @@ const HostSpec& HostPlan::host(const std::string& name) const {
 
 const HostSpec& HostPlan::host_for(const std::string& process_name) const {
   auto it = host_of_process.find(process_name);
-  if (it == host_of_process.end()) throw std::out_of_range("no host for " + process_name + " in " + source_path);
+  if (it == host_of_process.end())
+    throw std::out_of_range("no host for " + process_name + " in " + source_path);
   return host(it->second);
 }
 

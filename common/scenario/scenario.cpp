@@ -21,8 +21,8 @@ const SatelliteSpec* Scenario::find(const std::string& id) const {
 }
 
 const std::vector<std::string>& transport_names() {
-  static const std::vector<std::string> names{"shm",   "udp-localhost", "udp", "local",
-                                              "lan",   "discovery-server"};
+  static const std::vector<std::string> names{"shm",   "udp-localhost", "udp",
+                                              "local", "lan",           "discovery-server"};
   return names;
 }
 

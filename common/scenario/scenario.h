@@ -199,10 +199,10 @@ struct FormationSpec {
 };
 
 // DDS transport profiles (docs/deployment.md; deploy/profiles/*.xml are the same as Fast DDS XML):
-// kLocal: SHM + UDPv4 on 127.0.0.1, unicast only; kShm: shared memory only; kUdpLocalhost: UDPv4 on 127.0.0.1,
-// unicast only; kLan: UDPv4 (+ SHM) on one named interface with multicast discovery; kDiscoveryServer: no
-// multicast, discovery through fast-discovery-server; kUdp: Fast DDS's defaults or the XML profile in
-// FASTRTPS_DEFAULT_PROFILES_FILE.
+// kLocal: SHM + UDPv4 on 127.0.0.1, unicast only; kShm: shared memory only; kUdpLocalhost: UDPv4 on
+// 127.0.0.1, unicast only; kLan: UDPv4 (+ SHM) on one named interface with multicast discovery;
+// kDiscoveryServer: no multicast, discovery through fast-discovery-server; kUdp: Fast DDS's defaults or the
+// XML profile in FASTRTPS_DEFAULT_PROFILES_FILE.
 enum class Transport { kShm, kUdpLocalhost, kUdp, kLocal, kLan, kDiscoveryServer };
 
 // The transport a run uses once security is on. Measured with Fast DDS 2.9.1: secure participants on the
@@ -220,7 +220,8 @@ struct TransportOptions {
   // discovery-server: "auto" (the launcher starts fast-discovery-server on the interface's address) or
   // IPV4:PORT of a server the user runs.
   std::string discovery_server = "auto";
-  // lan, discovery-server: processes on one host also use shared memory (off: every byte crosses the network).
+  // lan, discovery-server: processes on one host also use shared memory (off: every byte crosses the
+  // network).
   bool shared_memory = true;
 
   TransportOptions() = default;
@@ -230,7 +231,7 @@ struct TransportOptions {
 struct RunOptions {
   int domain_id = 0;
   TransportOptions transport;
-  bool security = false;  // DDS Security: authentication, access control, encryption (docs/deployment.md)
+  bool security = false;     // DDS Security: authentication, access control, encryption (docs/deployment.md)
   std::string security_dir;  // the run's PKI folder, made by the launcher (--security-dir; never in a file)
   double realtime_factor = 0;   // 0: batch (as fast as possible); X: X times real time
   int grant_window_steps = 10;  // window of steps per grant in paced mode

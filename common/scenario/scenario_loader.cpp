@@ -212,7 +212,8 @@ class Loader {
     if (const auto v = m.get("environment")) read_environment(*v);
     if (const auto v = m.get("integrator")) read_integrator(*v);
     if (const auto v = m.get("run")) read_run(*v);
-    if (const auto v = m.get("security")) sc_.run.security = v->choice({"off", "on", "false", "true"}) % 2 == 1;
+    if (const auto v = m.get("security"))
+      sc_.run.security = v->choice({"off", "on", "false", "true"}) % 2 == 1;
     if (const auto v = m.get("recording")) read_recording(*v);
 
     sc_.environment.epoch_jd_utc = sc_.epoch_jd_utc;
@@ -340,11 +341,12 @@ class Loader {
   }
 
   void read_run(const Value& v) {
-    const Map m = v.map({"domain_id", "transport", "interface", "discovery_server", "shared_memory", "realtime",
-                         "grant_window_steps", "seed", "debug_publish_jitter_us"});
+    const Map m = v.map({"domain_id", "transport", "interface", "discovery_server", "shared_memory",
+                         "realtime", "grant_window_steps", "seed", "debug_publish_jitter_us"});
     RunOptions& r = sc_.run;
     if (const auto x = m.get("domain_id")) r.domain_id = static_cast<int>(x->integer(0, 232));
-    if (const auto x = m.get("transport")) r.transport.kind = static_cast<Transport>(x->choice(transport_names()));
+    if (const auto x = m.get("transport"))
+      r.transport.kind = static_cast<Transport>(x->choice(transport_names()));
     if (const auto x = m.get("interface")) r.transport.interface = x->string();
     if (const auto x = m.get("discovery_server")) {
       r.transport.discovery_server = x->string();
@@ -1075,8 +1077,9 @@ void apply_overrides(Scenario& sc, const ScenarioOverrides& o) {
   }
   if (o.shared_memory) sc.run.transport.shared_memory = *o.shared_memory;
   if (sc.run.transport.kind == Transport::kLan && sc.run.transport.interface.empty()) {
-    command_line_error("run.interface",
-                       "transport lan needs an interface (--interface NAME or run.interface in the scenario)");
+    command_line_error(
+        "run.interface",
+        "transport lan needs an interface (--interface NAME or run.interface in the scenario)");
   }
   if (o.security) sc.run.security = *o.security;
   if (o.security_dir) {

@@ -146,8 +146,8 @@ std::string run_openssl(const std::vector<std::string>& args) {
   if (r.exit_code != 0) {
     std::string err = r.err;
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-    throw std::runtime_error("openssl failed (exit " + std::to_string(r.exit_code) + "): " + command_line(argv) +
-                             (err.empty() ? std::string() : ": " + err));
+    throw std::runtime_error("openssl failed (exit " + std::to_string(r.exit_code) +
+                             "): " + command_line(argv) + (err.empty() ? std::string() : ": " + err));
   }
   return std::move(r.out);
 }

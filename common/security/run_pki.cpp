@@ -1,5 +1,5 @@
-// The run's DDS Security policy (which process may publish and subscribe what, where) and the generation of its
-// PKI and signed governance/permissions documents with openssl (TOOLCHAIN.md §4).
+// The run's DDS Security policy (which process may publish and subscribe what, where) and the generation of
+// its PKI and signed governance/permissions documents with openssl (TOOLCHAIN.md §4).
 #include "security/run_pki.h"
 
 #include <sys/stat.h>
@@ -31,10 +31,10 @@ namespace {
 enum class Kind { kSupervisor, kEnvironment, kRecorder, kLauncher, kInject, kSatellite };
 enum class Dir { kPublish, kSubscribe };
 enum class Scope {
-  kRun,                    // {cs.<run>}
-  kOwnSatellite,           // {cs.<run>.sat.<id>} of the satellite itself
-  kEverySatellite,         // {cs.<run>.sat.<id>} for every satellite of the run
-  kRunAndSatelliteTap,     // {cs.<run>, cs.<run>.sat.*}: the recorder's wildcard subscriber (run_tap.cpp)
+  kRun,                 // {cs.<run>}
+  kOwnSatellite,        // {cs.<run>.sat.<id>} of the satellite itself
+  kEverySatellite,      // {cs.<run>.sat.<id>} for every satellite of the run
+  kRunAndSatelliteTap,  // {cs.<run>, cs.<run>.sat.*}: the recorder's wildcard subscriber (run_tap.cpp)
 };
 struct PolicyRow {
   Kind kind;
@@ -47,27 +47,41 @@ const std::vector<PolicyRow>& policy() {
   using namespace cs::dds;
   static const std::vector<PolicyRow> rows = {
       // supervisor: ServiceNode; grants (supervisor_service.cpp); failure desk (failure_requests.cpp).
-      {Kind::kSupervisor, Dir::kPublish, Scope::kRun,
+      {Kind::kSupervisor,
+       Dir::kPublish,
+       Scope::kRun,
        {kProcessStatusTopic, kEventTopic, kRunControlTopic, kFailureDecisionTopic}},
-      {Kind::kSupervisor, Dir::kSubscribe, Scope::kRun,
+      {Kind::kSupervisor,
+       Dir::kSubscribe,
+       Scope::kRun,
        {kRunControlTopic, kProcessStatusTopic, kFailureRequestTopic}},
       // environment (environment_service.cpp): ServiceNode, model, one sample writer per satellite partition.
-      {Kind::kEnvironment, Dir::kPublish, Scope::kRun, {kProcessStatusTopic, kEventTopic, kEnvironmentModelTopic}},
+      {Kind::kEnvironment,
+       Dir::kPublish,
+       Scope::kRun,
+       {kProcessStatusTopic, kEventTopic, kEnvironmentModelTopic}},
       {Kind::kEnvironment, Dir::kPublish, Scope::kEverySatellite, {kEnvironmentSampleTopic}},
       {Kind::kEnvironment, Dir::kSubscribe, Scope::kRun, {kRunControlTopic, kSatelliteStateTopic}},
       // satellite (satellite_service.cpp, formation_link.cpp: chief and deputy topics, since a role does not
       // know the formation): its own environment samples only in its own partition.
-      {Kind::kSatellite, Dir::kPublish, Scope::kRun,
+      {Kind::kSatellite,
+       Dir::kPublish,
+       Scope::kRun,
        {kProcessStatusTopic, kEventTopic, kSatelliteStateTopic, kAdcsTelemetryTopic, kRelativeStateTopic,
         kAttitudeCommandTopic, kFormationTelemetryTopic}},
-      {Kind::kSatellite, Dir::kSubscribe, Scope::kRun,
+      {Kind::kSatellite,
+       Dir::kSubscribe,
+       Scope::kRun,
        {kRunControlTopic, kEnvironmentModelTopic, kSatelliteStateTopic, kAttitudeCommandTopic,
         kRelativeStateTopic}},
       {Kind::kSatellite, Dir::kSubscribe, Scope::kOwnSatellite, {kEnvironmentSampleTopic}},
-      // recorder (recorder_service.cpp: ServiceNode + status reader; run_tap.cpp: a second participant reading
+      // recorder (recorder_service.cpp: ServiceNode + status reader; run_tap.cpp: a second participant
+      // reading
       // every topic of the run in {run, run.sat.*}).
       {Kind::kRecorder, Dir::kPublish, Scope::kRun, {kProcessStatusTopic, kEventTopic}},
-      {Kind::kRecorder, Dir::kSubscribe, Scope::kRunAndSatelliteTap,
+      {Kind::kRecorder,
+       Dir::kSubscribe,
+       Scope::kRunAndSatelliteTap,
        {kRunControlTopic, kSatelliteStateTopic, kEnvironmentModelTopic, kEnvironmentSampleTopic,
         kProcessStatusTopic, kEventTopic, kRelativeStateTopic, kAttitudeCommandTopic, kFailureRequestTopic,
         kFailureDecisionTopic, kAdcsTelemetryTopic, kFormationTelemetryTopic}},
@@ -133,12 +147,23 @@ std::string xml_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&apos;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      case '\'':
+        o += "&apos;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -255,7 +280,8 @@ std::string permissions_document(const SecurityRole& role, const std::string& ru
 }
 
 const char* kOpensslConfig =
-    "# Written by cs::security::make_run_pki (common/security/run_pki.cpp): certificate extensions of the run's\n"
+    "# Written by cs::security::make_run_pki (common/security/run_pki.cpp): certificate extensions of the "
+    "run's\n"
     "# PKI. The CA also signs the governance and permissions documents (S/MIME), hence digitalSignature.\n"
     "[ req ]\n"
     "distinguished_name = req_dn\n"
@@ -318,8 +344,8 @@ void write_manifest(const RunPki& pki) {
 std::string satellite_identity(const std::string& sat_id) {
   std::string o = "sat-";
   for (char c : sat_id) {
-    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '-';
+    const bool ok =
+        (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
     o += ok ? c : '_';
   }
   return o;
@@ -361,7 +387,8 @@ bool RunPki::has_identity(const std::string& identity) const {
 
 RunPki make_run_pki(const std::string& dir, const std::string& run_id, int domain_id,
                     const std::vector<SecurityRole>& roles) {
-  if (run_id.empty() || std::any_of(run_id.begin(), run_id.end(), [](char c) { return c == '\n' || c == '\r'; }))
+  if (run_id.empty() ||
+      std::any_of(run_id.begin(), run_id.end(), [](char c) { return c == '\n' || c == '\r'; }))
     throw std::runtime_error("DDS Security: bad run id '" + run_id + "'");
   if (domain_id < 0 || domain_id > 232) throw std::runtime_error("DDS Security: bad domain id");
   check_roles(roles);
@@ -380,10 +407,18 @@ RunPki make_run_pki(const std::string& dir, const std::string& run_id, int domai
   const std::string cnf = pki.dir + "/openssl.cnf";
   write_file(cnf, kOpensslConfig);
   const std::string org = "/O=Constellation run " + subject_run(run_id);
+  // A new EC P-256 key and its X.509 certificate in one openssl call (extensions from openssl.cnf); signed by
+  // the CA when ca_signed, else self-signed (the CA itself).
+  auto new_certificate = [&](const std::string& key, const std::string& cert, const std::string& cn,
+                             const char* extensions, bool ca_signed) {
+    std::vector<std::string> a{"req", "-x509", "-new", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1",
+                               "-noenc", "-keyout", key, "-out", cert, "-subj", "/C=ES" + org + "/CN=" + cn,
+                               "-days", "3650", "-sha256", "-config", cnf, "-extensions", extensions};
+    if (ca_signed) a.insert(a.end(), {"-CA", pki.ca_cert(), "-CAkey", pki.ca_key()});
+    return a;
+  };
   // 1. The CA (one call: key and self-signed certificate).
-  run_openssl({"req", "-x509", "-new", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-noenc",
-               "-keyout", pki.ca_key(), "-out", pki.ca_cert(), "-subj", "/C=ES" + org + "/CN=Constellation run CA",
-               "-days", "3650", "-sha256", "-config", cnf, "-extensions", "ca_ext"});
+  run_openssl(new_certificate(pki.ca_key(), pki.ca_cert(), "Constellation run CA", "ca_ext", false));
   ::chmod(pki.ca_key().c_str(), 0600);
 
   // 2. The documents, then every certificate and signature at once (they depend on the CA only).
@@ -398,10 +433,7 @@ RunPki make_run_pki(const std::string& dir, const std::string& run_id, int domai
   for (const auto& role : roles) {
     write_file(pki.permissions_xml(role.identity), permissions_document(role, run_id, domain_id, now));
     sign(pki.permissions_xml(role.identity), pki.permissions_p7s(role.identity));
-    jobs.push_back({"req", "-x509", "-new", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-noenc",
-                    "-keyout", pki.key(role.identity), "-out", pki.cert(role.identity), "-subj",
-                    "/C=ES" + org + "/CN=" + role.identity, "-days", "3650", "-sha256", "-config", cnf,
-                    "-extensions", "id_ext", "-CA", pki.ca_cert(), "-CAkey", pki.ca_key()});
+    jobs.push_back(new_certificate(pki.key(role.identity), pki.cert(role.identity), role.identity, "id_ext", true));
   }
   run_openssl_all(jobs);
   for (const auto& role : roles) ::chmod(pki.key(role.identity).c_str(), 0600);

@@ -16,11 +16,12 @@
 
 namespace cs::security {
 
-// One <allow_rule> of a grant: the topics the identity may publish and subscribe, in exactly these partitions.
-// Partition names are literal QoS partition names (a QoS entry such as "cs.<run>.sat.*" is allowed as that
-// literal string); fnmatch characters in them are escaped when the permissions are written. Fast DDS decides a
-// writer (reader) by the FIRST rule whose publish (subscribe) topics contain the topic, and then requires every
-// partition of the endpoint to be in that rule: so a topic may appear in one rule per direction only.
+// One <allow_rule> of a grant: the topics the identity may publish and subscribe, in exactly these
+// partitions. Partition names are literal QoS partition names (a QoS entry such as "cs.<run>.sat.*" is
+// allowed as that literal string); fnmatch characters in them are escaped when the permissions are written.
+// Fast DDS decides a writer (reader) by the FIRST rule whose publish (subscribe) topics contain the topic,
+// and then requires every partition of the endpoint to be in that rule: so a topic may appear in one rule per
+// direction only.
 struct SecurityRule {
   std::vector<std::string> partitions;
   std::vector<std::string> publish_topics;
@@ -37,19 +38,20 @@ struct SecurityRole {
 // Identity names of the run's processes.
 inline constexpr const char* kSupervisorIdentity = "supervisor";
 inline constexpr const char* kEnvironmentIdentity = "environment";
-inline constexpr const char* kRecorderIdentity = "recorder";    // both participants of the recorder process
-inline constexpr const char* kLauncherIdentity = "launcher";    // `constellation run`'s progress reader
-inline constexpr const char* kInjectIdentity = "inject";        // `constellation inject`
+inline constexpr const char* kRecorderIdentity = "recorder";  // both participants of the recorder process
+inline constexpr const char* kLauncherIdentity = "launcher";  // `constellation run`'s progress reader
+inline constexpr const char* kInjectIdentity = "inject";      // `constellation inject`
 // "sat-<id>", every character of id outside [A-Za-z0-9_-] replaced by '_' (ids accepted by the scenario
 // loader are unchanged: "sat-" + id).
 std::string satellite_identity(const std::string& sat_id);
 
-// The roles of a run with these satellites (the policy table in run_pki.cpp, derived from the services' code).
+// The roles of a run with these satellites (the policy table in run_pki.cpp, derived from the services'
+// code).
 std::vector<SecurityRole> run_security_roles(const std::vector<std::string>& satellite_ids,
                                              const std::string& run_id);
 
-// The certificate subject of an identity, exactly as `openssl x509 -noout -subject -nameopt RFC2253` prints it
-// (without "subject="): "CN=<identity>,O=Constellation run <run_id>,C=ES". Characters of run_id outside
+// The certificate subject of an identity, exactly as `openssl x509 -noout -subject -nameopt RFC2253` prints
+// it (without "subject="): "CN=<identity>,O=Constellation run <run_id>,C=ES". Characters of run_id outside
 // [A-Za-z0-9_.-] become '_' in the subject.
 std::string subject_name(const std::string& identity, const std::string& run_id);
 
@@ -71,8 +73,8 @@ struct RunPki {
   bool has_identity(const std::string& identity) const;
 };
 
-// Generates everything into dir (created if missing; files of an earlier PKI there are overwritten). One openssl
-// call for the CA, then one per certificate and one per signed document, run in parallel. Throws
+// Generates everything into dir (created if missing; files of an earlier PKI there are overwritten). One
+// openssl call for the CA, then one per certificate and one per signed document, run in parallel. Throws
 // std::runtime_error (naming the openssl command and quoting its stderr) on any failure, or when a role is
 // malformed (bad identity, duplicate identity, a topic in two rules of one direction).
 RunPki make_run_pki(const std::string& dir, const std::string& run_id, int domain_id,

@@ -76,8 +76,8 @@ std::string find_run(RunFinder& finder, const InjectCommandOptions& o, Clock::ti
     }
     if (Clock::now() >= deadline) {
       std::cerr << "constellation: no run" << (o.run_id.empty() ? "" : " '" + o.run_id + "'")
-                << " found on DDS domain " << o.domain_id << " (" << o.transport.transport << ") within " << o.timeout_s
-                << " s" << (runs.empty() ? "" : "; runs there: " + join(runs)) << std::endl;
+                << " found on DDS domain " << o.domain_id << " (" << o.transport.transport << ") within "
+                << o.timeout_s << " s" << (runs.empty() ? "" : "; runs there: " + join(runs)) << std::endl;
       *code = kNoRun;
       return "";
     }

@@ -17,7 +17,7 @@ struct RecordingCommandOptions {
   double rate = 1.0;                // replay: simulated seconds per wall second (0 = as fast as possible)
   bool stepwise = false;            // replay: one step at a time, each acknowledged before the next
   int domain_id = 0;                // replay
-  ToolTransportOptions transport;  // replay
+  ToolTransportOptions transport;   // replay
   std::string run_id;               // replay: partition "cs.<run_id>" (default: the recorded run's)
   int wait_readers_s = 0;           // replay: wait up to this long for a reader before publishing
 };

@@ -22,6 +22,7 @@
 
 #include "ProcessStatusPubSubTypes.h"
 #include "commands.h"
+#include "dds/network_interface.h"
 #include "dds/qos_profiles.h"
 #include "dds/run_participant.h"
 #include "dds/topic_names.h"
@@ -30,10 +31,9 @@
 #include "process/shutdown_signal.h"
 #include "recording/mcap_reader.h"
 #include "recording_commands.h"
-#include "dds/network_interface.h"
 #include "scenario/host_plan.h"
-#include "security/run_pki.h"
 #include "scenario/scenario_loader.h"
+#include "security/run_pki.h"
 
 namespace cs {
 namespace {
@@ -59,8 +59,9 @@ std::string timestamp() {
 
 // A word as a POSIX shell reads it back (for --print-commands).
 std::string shell_quote(const std::string& w) {
-  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./:=@%+,") ==
-                        std::string::npos) {
+  if (!w.empty() &&
+      w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./:=@%+,") ==
+          std::string::npos) {
     return w;
   }
   std::string q = "'";
@@ -275,16 +276,17 @@ class Launcher {
     }
     if (!o_.quiet && !o_.print_commands) {
       std::cout << "constellation: run " << run_id_ << " of '" << sc_.name << "': " << run_process_count()
-                << " processes on DDS domain " << sc_.run.domain_id << " (" << to_string(sc_.run.transport.kind)
-                << (ds_endpoint_.empty() ? "" : " " + ds_endpoint_) << (security_dir_.empty() ? "" : ", secure")
+                << " processes on DDS domain " << sc_.run.domain_id << " ("
+                << to_string(sc_.run.transport.kind) << (ds_endpoint_.empty() ? "" : " " + ds_endpoint_)
+                << (security_dir_.empty() ? "" : ", secure")
                 << (plan_ ? ", hosts from " + plan_->source_path : "") << "), results in " << out_dir_
                 << std::endl;
     }
   }
 
   std::size_t run_process_count() const {
-    return static_cast<std::size_t>(
-        std::count_if(children_.begin(), children_.end(), [](const ChildProcess& c) { return !c.infrastructure; }));
+    return static_cast<std::size_t>(std::count_if(children_.begin(), children_.end(),
+                                                  [](const ChildProcess& c) { return !c.infrastructure; }));
   }
 
   void close_progress_reader() {
@@ -296,7 +298,8 @@ class Launcher {
   // A process killed by a signal leaves its Fast DDS shared-memory segments in /dev/shm; `fastdds shm clean`
   // removes the segments that no live process holds (TOOLCHAIN.md §2).
   void clean_shared_memory(const std::vector<ChildProcess>& failed) {
-    const bool killed = std::any_of(failed.begin(), failed.end(), [](const ChildProcess& c) { return c.signaled; });
+    const bool killed =
+        std::any_of(failed.begin(), failed.end(), [](const ChildProcess& c) { return c.signaled; });
     if (!killed || plan_) return;
     // The launcher's own participant first: leaving, it writes to the ports of the participants it knew,
     // and the SHM transport would create the dead one's port again.
@@ -323,7 +326,8 @@ class Launcher {
     std::vector<std::string> ids;
     for (const auto& s : sc_.satellites) ids.push_back(s.id);
     const auto t0 = Clock::now();
-    security::make_run_pki(security_dir_, run_id_, sc_.run.domain_id, security::run_security_roles(ids, run_id_));
+    security::make_run_pki(security_dir_, run_id_, sc_.run.domain_id,
+                           security::run_security_roles(ids, run_id_));
     if (!o_.quiet) {
       std::cout << "constellation: DDS Security on: run CA and " << ids.size() + 5 << " identities in "
                 << security_dir_ << " ("
@@ -344,7 +348,8 @@ class Launcher {
     for (const auto& [host, procs] : by_host) {
       std::cout << "\n# on host " << host << "\n";
       for (const auto* p : procs) {
-        for (std::size_t i = 0; i < p->second.size(); ++i) std::cout << (i ? " " : "") << shell_quote(p->second[i]);
+        for (std::size_t i = 0; i < p->second.size(); ++i)
+          std::cout << (i ? " " : "") << shell_quote(p->second[i]);
         std::cout << " > " << shell_quote(log_path_of(p->first)) << " 2>&1 &\n";
       }
     }
@@ -656,14 +661,17 @@ void add_run_command(CLI::App& app, RunCommandOptions& o) {
   cmd->add_option("--realtime", o.realtime,
                   "pace the run at this multiple of real time (default: as fast as possible)");
   cmd->add_option("--domain", o.domain_id, "DDS domain id (default: run.domain_id of the scenario)");
-  cmd->add_option("--transport", o.transport,
-                  "DDS transport profile: shm (default) | local | udp-localhost | lan | discovery-server | udp "
-                  "(docs/deployment.md)")
+  cmd->add_option(
+         "--transport", o.transport,
+         "DDS transport profile: shm (default) | local | udp-localhost | lan | discovery-server | udp "
+         "(docs/deployment.md)")
       ->check(CLI::IsMember(transport_names()));
-  cmd->add_option("--interface", o.interface, "lan, discovery-server: network interface (name or IPv4 address)");
+  cmd->add_option("--interface", o.interface,
+                  "lan, discovery-server: network interface (name or IPv4 address)");
   cmd->add_option("--discovery-server", o.discovery_server,
                   "discovery-server: auto (the launcher starts fast-discovery-server) or IPV4:PORT");
-  cmd->add_flag("--no-shared-memory", o.no_shared_memory, "lan, discovery-server: UDP only, no shared memory");
+  cmd->add_flag("--no-shared-memory", o.no_shared_memory,
+                "lan, discovery-server: UDP only, no shared memory");
   cmd->add_flag("--secure", o.secure,
                 "DDS Security: a run-local CA, identities and signed permissions; authenticated, access-"
                 "controlled and encrypted (docs/deployment.md)");

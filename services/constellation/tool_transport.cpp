@@ -9,11 +9,13 @@ void add_tool_transport_options(CLI::App* cmd, ToolTransportOptions& o) {
   cmd->add_option("--transport", o.transport, "DDS transport profile of the run (default shm)")
       ->check(CLI::IsMember(transport_names()));
   cmd->add_option("--interface", o.interface, "lan, discovery-server: interface name or IPv4 address");
-  cmd->add_option("--discovery-server", o.discovery_server, "discovery-server: IPV4:PORT of the run's server");
+  cmd->add_option("--discovery-server", o.discovery_server,
+                  "discovery-server: IPV4:PORT of the run's server");
   cmd->add_flag("--no-shared-memory", o.no_shared_memory, "lan, discovery-server: UDP only");
   cmd->add_option("--security-dir", o.security_dir,
                   "DDS Security: the run's PKI folder (<out>/security of a `constellation run --secure`)");
-  cmd->add_option("--identity", o.identity, "DDS Security: the identity to use in it (default: " + o.identity + ")");
+  cmd->add_option("--identity", o.identity,
+                  "DDS Security: the identity to use in it (default: " + o.identity + ")");
 }
 
 void apply_tool_transport(const ToolTransportOptions& o, dds::ParticipantOptions& po) {
@@ -24,8 +26,9 @@ void apply_tool_transport(const ToolTransportOptions& o, dds::ParticipantOptions
   po.transport.shared_memory = !o.no_shared_memory;
   if (*kind == Transport::kDiscoveryServer) {
     if (o.discovery_server.empty()) {
-      throw std::runtime_error("--transport discovery-server needs --discovery-server IPV4:PORT (the run's "
-                               "launcher prints it)");
+      throw std::runtime_error(
+          "--transport discovery-server needs --discovery-server IPV4:PORT (the run's "
+          "launcher prints it)");
     }
     po.transport.discovery_server = o.discovery_server;
   }

@@ -77,7 +77,8 @@ class EnvironmentService : public fdds::DataReaderListener {
       const std::string sat = st.sat_id().to_string();
       auto it = sample_writers_.find(sat);
       if (it == sample_writers_.end()) {
-        node_.reject_sample(dds::kSatelliteStateTopic, "unknown satellite \"" + sat + "\"", st.step(), st.t_s());
+        node_.reject_sample(dds::kSatelliteStateTopic, "unknown satellite \"" + sat + "\"", st.step(),
+                            st.t_s());
         continue;
       }
       // Each satellite's own states, each step once and in order, finite: anything else would change what

@@ -97,7 +97,8 @@ class RecorderService {
     tap_ = std::make_unique<RunTap>(
         po, o.run_id, run_processes, [this](const TappedTopic& t) { return sink_->add_topic(t); },
         [this](int ch, const std::vector<std::uint8_t>& b, bool from_run) {
-          if (sink_->add_sample(ch, b, from_run)) node_.trigger_wake();  // confirm progress at once (back-pressure)
+          if (sink_->add_sample(ch, b, from_run))
+            node_.trigger_wake();  // confirm progress at once (back-pressure)
         },
         [this](int ch, int count) { sink_->add_loss(ch, count); }, &node_.wake());
 

@@ -71,7 +71,8 @@ class RunTap::TopicReader : public fdds::DataReaderListener {
       if (r->take(data, infos, 1024) != ReturnCode_t::RETCODE_OK) return;
       for (fdds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
         if (!infos[i].valid_data) continue;
-        tap_.on_sample_(channel_, data[i].bytes, tap_.from_run(infos[i].sample_identity.writer_guid().guidPrefix));
+        tap_.on_sample_(channel_, data[i].bytes,
+                        tap_.from_run(infos[i].sample_identity.writer_guid().guidPrefix));
       }
       r->return_loan(data, infos);
     }
@@ -91,8 +92,9 @@ class RunTap::TopicReader : public fdds::DataReaderListener {
   int channel_;
 };
 
-RunTap::RunTap(const dds::ParticipantOptions& opts, const std::string& run_id, std::set<std::string> run_processes,
-               TopicCallback on_topic, SampleCallback on_sample, LossCallback on_loss, fdds::GuardCondition* wake)
+RunTap::RunTap(const dds::ParticipantOptions& opts, const std::string& run_id,
+               std::set<std::string> run_processes, TopicCallback on_topic, SampleCallback on_sample,
+               LossCallback on_loss, fdds::GuardCondition* wake)
     : run_id_(run_id),
       run_processes_(std::move(run_processes)),
       on_topic_(std::move(on_topic)),

@@ -170,10 +170,12 @@ class SatelliteService : public fdds::DataReaderListener {
       // The environment's sample for this satellite, once per step not yet integrated, finite: a forged or
       // repeated one would change the physics, a NaN would poison the state.
       std::string why = dds::wrong_sender(node_.sender_of(info), "environment");
-      if (why.empty() && s.sat_id().to_string() != spec_.id) why = "for satellite \"" + s.sat_id().to_string() + "\"";
+      if (why.empty() && s.sat_id().to_string() != spec_.id)
+        why = "for satellite \"" + s.sat_id().to_string() + "\"";
       if (why.empty() && s.step() < k_) why = "step " + std::to_string(s.step()) + " already integrated";
       if (why.empty() && s.step() >= sc_.steps()) why = "step " + std::to_string(s.step()) + " past the end";
-      if (why.empty() && samples_.count(s.step())) why = "a second sample for step " + std::to_string(s.step());
+      if (why.empty() && samples_.count(s.step()))
+        why = "a second sample for step " + std::to_string(s.step());
       if (why.empty()) why = dds::non_finite_field(s);
       if (why.empty()) {
         samples_[s.step()] = s;

@@ -37,3 +37,10 @@ add_executable(formation_bench formation_bench.cpp)
 target_link_libraries(formation_bench PRIVATE cs_formation cs_scenario nlohmann_json::nlohmann_json)
 target_compile_definitions(formation_bench PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                    CS_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+
+# deployment_bench: transports and DDS Security against shm in the same run; --soak: 64 satellites for a day
+# with the recorder (memory growth, exact sample counts) (docs/benchmark.md "Deployment").
+add_executable(deployment_bench deployment_bench.cpp bench_scenario.cpp)
+target_link_libraries(deployment_bench PRIVATE cs_scenario nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_definitions(deployment_bench PRIVATE CS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                    CS_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

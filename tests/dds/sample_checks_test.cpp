@@ -1,5 +1,6 @@
 // Received-sample checks (common/dds/sample_checks.h): each non-finite field is named, the owner check, and
-// the step sequence accepts exactly 0, 1, 2, ... (replays, duplicates and skips are refused without advancing).
+// the step sequence accepts exactly 0, 1, 2, ... (replays, duplicates and skips are refused without
+// advancing).
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -58,7 +59,8 @@ TEST(SampleChecks, FormationMessages) {
 
 TEST(SampleChecks, OnlyTheOwnerMaySend) {
   EXPECT_EQ(wrong_sender("environment", "environment"), "");
-  EXPECT_EQ(wrong_sender("satellite/bravo", "satellite/alpha"), "sent by satellite/bravo, not by satellite/alpha");
+  EXPECT_EQ(wrong_sender("satellite/bravo", "satellite/alpha"),
+            "sent by satellite/bravo, not by satellite/alpha");
   EXPECT_EQ(wrong_sender("", "supervisor"), "sent by a participant outside the run, not by supervisor");
 }
 
@@ -69,7 +71,7 @@ TEST(SampleChecks, StepSequenceAcceptsEachStepOnceInOrder) {
   EXPECT_EQ(q.accept(1), "step 1, expected 2");  // duplicate
   EXPECT_EQ(q.accept(0), "step 0, expected 2");  // replay
   EXPECT_EQ(q.accept(5), "step 5, expected 2");  // skip
-  EXPECT_EQ(q.next(), 2u);                        // none of them advanced it
+  EXPECT_EQ(q.next(), 2u);                       // none of them advanced it
   EXPECT_EQ(q.accept(2), "");
 }
 

@@ -1,8 +1,8 @@
 // remove_unmapped_shm_ports (common/process/shm_leftovers.h): exactly the port files of the given domain
 // that no process maps are removed, and lock files of data segments already gone; other domains' ports,
 // live data segments with their locks, and other files stay.
-#include <sys/mman.h>
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,22 +21,22 @@ TEST(ShmLeftovers, RemovesOnlyThisDomainsUnmappedPorts) {
   const auto dir = std::filesystem::temp_directory_path() / ("cs-shm-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const int domain = 161;  // ports 47650 .. 47899
-  for (const char* f : {"fastrtps_port47660", "sem.fastrtps_port47660_mutex", "fastrtps_port47899",
-                        "fastrtps_port47900", "sem.fastrtps_port47900_mutex", "fastrtps_0123456789abcdef",
-                        "fastrtps_port47649", "unrelated", "fastrtps_0123456789abcdef_el",
-                        "fastrtps_fedcba9876543210_el"}) {
+  for (const char* f :
+       {"fastrtps_port47660", "sem.fastrtps_port47660_mutex", "fastrtps_port47899", "fastrtps_port47900",
+        "sem.fastrtps_port47900_mutex", "fastrtps_0123456789abcdef", "fastrtps_port47649", "unrelated",
+        "fastrtps_0123456789abcdef_el", "fastrtps_fedcba9876543210_el"}) {
     std::ofstream(dir / f) << "x";
-    std::filesystem::last_write_time(dir / f,
-                                     std::filesystem::file_time_type::clock::now() - std::chrono::seconds(10));
+    std::filesystem::last_write_time(
+        dir / f, std::filesystem::file_time_type::clock::now() - std::chrono::seconds(10));
   }
   std::ofstream(dir / "fastrtps_1111111111111111_el") << "x";  // brand new: a participant being created
   auto removed = remove_unmapped_shm_ports(domain, dir.string());
   std::sort(removed.begin(), removed.end());
   EXPECT_EQ(removed, (std::vector<std::string>{"fastrtps_fedcba9876543210_el", "fastrtps_port47660",
                                                "fastrtps_port47899", "sem.fastrtps_port47660_mutex"}));
-  for (const char* f : {"fastrtps_port47900", "sem.fastrtps_port47900_mutex", "fastrtps_0123456789abcdef",
-                        "fastrtps_port47649", "unrelated", "fastrtps_0123456789abcdef_el",
-                        "fastrtps_1111111111111111_el"}) {
+  for (const char* f :
+       {"fastrtps_port47900", "sem.fastrtps_port47900_mutex", "fastrtps_0123456789abcdef",
+        "fastrtps_port47649", "unrelated", "fastrtps_0123456789abcdef_el", "fastrtps_1111111111111111_el"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   }
   std::filesystem::remove_all(dir);

@@ -1,9 +1,9 @@
 // The transport profiles: deploy/profiles/*.xml load in Fast DDS and say what the code does for the same
 // profile (participant_qos), so that other DDS tools given the XML see a run; the code's settings per profile
 // (no multicast locators for local / discovery-server, one whitelisted address, the discovery server's GUID).
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <gtest/gtest.h>
 

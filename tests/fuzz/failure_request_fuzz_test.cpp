@@ -9,14 +9,14 @@
 //     wheel and step, at most 64 per step — and the model agrees that nothing is wrong with the request;
 //   - in_range and grant_end only ever return valid, ordered failures of the range.
 // Seed and case count: see scenario_fuzz_test.cpp (CS_FUZZ_SEED, CS_FUZZ_CASES, CS_FUZZ_CASE).
-#include <cmath>
 #include <algorithm>
 #include <cctype>
 #include <chrono>
-#include <optional>
+#include <cmath>
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -40,8 +40,9 @@ constexpr std::uint64_t kMaxStep = std::numeric_limits<std::uint64_t>::max();
 const std::vector<Scenario>& bases() {
   static const std::vector<Scenario> all = [] {
     std::vector<Scenario> out;
-    for (const char* f : {"tests/integration/failure-injection-4sat.yaml", "scenarios/wheels-survey-600km.yaml",
-                          "scenarios/formation-adcs-340km.yaml", "scenarios/default.yaml"}) {
+    for (const char* f :
+         {"tests/integration/failure-injection-4sat.yaml", "scenarios/wheels-survey-600km.yaml",
+          "scenarios/formation-adcs-340km.yaml", "scenarios/default.yaml"}) {
       out.push_back(load_scenario(kSource + "/" + f));
     }
     return out;
@@ -49,7 +50,9 @@ const std::vector<Scenario>& bases() {
   return all;
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 // What the schedule should make of a request, from the rules of failure_schedule.h written out again.
 struct Expected {
@@ -88,7 +91,8 @@ class Model {
     } else if (*mode == WheelFailureMode::kFrictionIncrease) {
       if (!(r.magnitude > 0)) e.problems.push_back("magnitude");
     } else if (*mode == WheelFailureMode::kTorqueLimitReduction) {
-      if (!(r.magnitude > 0) || (max_torque > 0 && r.magnitude > max_torque)) e.problems.push_back("magnitude");
+      if (!(r.magnitude > 0) || (max_torque > 0 && r.magnitude > max_torque))
+        e.problems.push_back("magnitude");
     } else if (r.magnitude != 0) {
       e.problems.push_back("magnitude");
     }
@@ -131,9 +135,9 @@ class Model {
 std::string describe(const FailureRequestFields& r) {
   std::ostringstream s;
   s.precision(17);
-  s << "{requester '" << r.requester.substr(0, 40) << "' (" << r.requester.size() << " bytes), id " << r.request_id
-    << ", sat '" << r.sat_id.substr(0, 40) << "' (" << r.sat_id.size() << " bytes), wheel " << r.wheel
-    << ", mode '" << r.mode.substr(0, 40) << "', magnitude " << r.magnitude << ", "
+  s << "{requester '" << r.requester.substr(0, 40) << "' (" << r.requester.size() << " bytes), id "
+    << r.request_id << ", sat '" << r.sat_id.substr(0, 40) << "' (" << r.sat_id.size() << " bytes), wheel "
+    << r.wheel << ", mode '" << r.mode.substr(0, 40) << "', magnitude " << r.magnitude << ", "
     << (r.now ? std::string("now") : "at " + std::to_string(r.at_t_s)) << "}";
   return s.str();
 }
@@ -142,7 +146,8 @@ std::string describe(const FailureRequestFields& r) {
 std::string invalid_failure(const Scenario& sc, const ScheduledFailure& f, std::uint64_t steps) {
   const SatelliteSpec* sat = sc.find(f.satellite);
   if (sat == nullptr || !sat->wheels) return "unknown satellite or one without wheels '" + f.satellite + "'";
-  if (f.wheel < 1 || f.wheel > sat->wheels->size()) return "wheel " + std::to_string(f.wheel) + " out of range";
+  if (f.wheel < 1 || f.wheel > sat->wheels->size())
+    return "wheel " + std::to_string(f.wheel) + " out of range";
   if (f.step >= steps) return "step " + std::to_string(f.step) + " beyond the run's " + std::to_string(steps);
   if (!std::isfinite(f.magnitude_Nm)) return "non-finite magnitude";
   const double max_torque = sat->wheels->wheels[static_cast<std::size_t>(f.wheel - 1)].max_torque_Nm;
@@ -179,7 +184,8 @@ class RequestMaker {
     r.mode = mode();
     const double max_torque = sat != nullptr && sat->wheels ? sat->wheels->wheels[0].max_torque_Nm : 0.2;
     const auto parsed = parse_failure_mode(r.mode);
-    r.magnitude = (parsed && !failure_mode_uses_magnitude(*parsed) && rng_.chance(0.7)) ? 0 : magnitude(max_torque);
+    r.magnitude =
+        (parsed && !failure_mode_uses_magnitude(*parsed) && rng_.chance(0.7)) ? 0 : magnitude(max_torque);
     r.now = rng_.chance(0.4);
     r.at_t_s = time(m);
     return r;
@@ -187,8 +193,12 @@ class RequestMaker {
 
  private:
   std::string requester() {
-    static const std::vector<std::string> kPool = {"host-1-abcd", "host-2-ef01", "", "\xe6\x97\xa5\xe6\x9c\xac",
-                                                   std::string(10000, 'r'), std::string("nul\0inside", 10)};
+    static const std::vector<std::string> kPool = {"host-1-abcd",
+                                                   "host-2-ef01",
+                                                   "",
+                                                   "\xe6\x97\xa5\xe6\x9c\xac",
+                                                   std::string(10000, 'r'),
+                                                   std::string("nul\0inside", 10)};
     return rng_.pick(kPool);
   }
   std::uint32_t request_id() {
@@ -222,16 +232,28 @@ class RequestMaker {
   }
   int wheel(int n) {
     if (rng_.chance(0.6)) return 1 + static_cast<int>(rng_.below(static_cast<std::size_t>(n)));
-    const std::vector<int> hostile = {0, -1, n + 1, n, 1, 8, 9, std::numeric_limits<int>::max(),
-                                      std::numeric_limits<int>::min(), -n, 1 << 30};
+    const std::vector<int> hostile = {
+        0,  -1,     n + 1, n, 1, 8, 9, std::numeric_limits<int>::max(), std::numeric_limits<int>::min(),
+        -n, 1 << 30};
     return rng_.pick(hostile);
   }
   std::string mode() {
     static const std::vector<std::string> kValid = {"off", "stuck", "friction", "torque-limit", "recover"};
-    static const std::vector<std::string> kHostile = {"",        "OFF",       "Off",        "broken",
-                                                      "off ",    " off",      "torque_limit", "frict",
-                                                      "recover\n", std::string("off\0x", 5), std::string(5000, 'm'),
-                                                      "\xe2\x80\x8boff", "kOff", "0", "1"};
+    static const std::vector<std::string> kHostile = {"",
+                                                      "OFF",
+                                                      "Off",
+                                                      "broken",
+                                                      "off ",
+                                                      " off",
+                                                      "torque_limit",
+                                                      "frict",
+                                                      "recover\n",
+                                                      std::string("off\0x", 5),
+                                                      std::string(5000, 'm'),
+                                                      "\xe2\x80\x8boff",
+                                                      "kOff",
+                                                      "0",
+                                                      "1"};
     return rng_.chance(0.75) ? rng_.pick(kValid) : rng_.pick(kHostile);
   }
   double magnitude(double max_torque) {
@@ -347,16 +369,17 @@ std::string run_case(Rng& rng, Outcome& out, std::string& trace) {
     const std::size_t kind = rng.below(100);
     if (kind < 15) {  // a grant: the next window, or a hostile last step
       const std::uint64_t g = model.first_ungranted();
-      const std::vector<std::uint64_t> lasts = {g,          g + 9,     g + rng.below(100), steps - 1, steps,
-                                                steps + 10, 0,         kMaxStep,           kMaxStep - 1,
-                                                g == 0 ? 0 : g - 1};
+      const std::vector<std::uint64_t> lasts = {
+          g,          g + 9, g + rng.below(100), steps - 1,    steps,
+          steps + 10, 0,     kMaxStep,           kMaxStep - 1, g == 0 ? 0 : g - 1};
       const std::uint64_t last = rng.pick(lasts);
       trace += "grant(" + std::to_string(last) + ") ";
       s.mark_granted_through(last);
       model.grant_through(last);
       if (s.first_ungranted_step() != model.first_ungranted()) {
         return "after mark_granted_through(" + std::to_string(last) + ") first_ungranted_step() is " +
-               std::to_string(s.first_ungranted_step()) + ", expected " + std::to_string(model.first_ungranted());
+               std::to_string(s.first_ungranted_step()) + ", expected " +
+               std::to_string(model.first_ungranted());
       }
       continue;
     }
@@ -368,7 +391,8 @@ std::string run_case(Rng& rng, Outcome& out, std::string& trace) {
       const auto got = s.in_range(first, last);
       std::uint64_t prev = 0;
       for (const auto& f : got) {
-        if (f.step < first || f.step > last) return "in_range returned a failure at step " + std::to_string(f.step);
+        if (f.step < first || f.step > last)
+          return "in_range returned a failure at step " + std::to_string(f.step);
         if (f.step < prev) return "in_range is not ordered by step";
         prev = f.step;
         // Scheduled failures beyond the run make problem() non-empty (checked above); the rest must be valid.
@@ -376,8 +400,9 @@ std::string run_case(Rng& rng, Outcome& out, std::string& trace) {
           return "in_range returned an invalid failure: " + why;
       }
       const std::uint64_t end = s.grant_end(first, last);
-      if (end < first || end > last) return "grant_end(" + std::to_string(first) + ", " + std::to_string(last) +
-                                            ") = " + std::to_string(end) + " outside the range";
+      if (end < first || end > last)
+        return "grant_end(" + std::to_string(first) + ", " + std::to_string(last) +
+               ") = " + std::to_string(end) + " outside the range";
       if (end > first && s.in_range(first, end).size() > kMaxFailuresPerGrant)
         return "grant_end gives a grant of more than 64 failures";
       continue;
@@ -410,7 +435,8 @@ std::string run_case(Rng& rng, Outcome& out, std::string& trace) {
     }
     if (!v) return "a new (requester, request_id) got no answer";
     ++out.decided;
-    if (v->reason.empty()) return std::string(v->accepted ? "accepted" : "rejected") + " with an empty reason";
+    if (v->reason.empty())
+      return std::string(v->accepted ? "accepted" : "rejected") + " with an empty reason";
     if (!v->accepted) {
       if (e.problems.empty()) return "rejected a valid request: " + v->reason;
       bool named = false;
@@ -425,7 +451,8 @@ std::string run_case(Rng& rng, Outcome& out, std::string& trace) {
     ++out.accepted;
     if (!e.problems.empty()) return "accepted a request with problem '" + e.problems[0] + "': " + v->reason;
     const ScheduledFailure& f = v->failure;
-    if (const std::string why = invalid_failure(sc, f, steps); !why.empty()) return "accepted an invalid failure: " + why;
+    if (const std::string why = invalid_failure(sc, f, steps); !why.empty())
+      return "accepted an invalid failure: " + why;
     if (f.satellite != r.sat_id || f.wheel != r.wheel || f.request_id != r.request_id ||
         f.mode != *parse_failure_mode(r.mode))
       return "the accepted failure is not the request";
@@ -436,16 +463,17 @@ std::string run_case(Rng& rng, Outcome& out, std::string& trace) {
       return "the accepted magnitude is not the request's";
     model.add(f);
   }
-  if (s.all().size() != model.size()) return "the schedule holds " + std::to_string(s.all().size()) +
-                                              " failures, the model " + std::to_string(model.size());
+  if (s.all().size() != model.size())
+    return "the schedule holds " + std::to_string(s.all().size()) + " failures, the model " +
+           std::to_string(model.size());
   return "";
 }
 
 TEST(FailureRequestFuzz, DecideNeverAcceptsInvalidRequestsAndExplainsRejections) {
   const std::uint64_t seed = base_seed();
   const std::uint64_t default_cases = 2500;
-  std::cout << "[ fuzz     ] FailureRequests: seed " << seed << " (CS_FUZZ_SEED), " << case_count(default_cases)
-            << " cases (CS_FUZZ_CASES)" << std::endl;
+  std::cout << "[ fuzz     ] FailureRequests: seed " << seed << " (CS_FUZZ_SEED), "
+            << case_count(default_cases) << " cases (CS_FUZZ_CASES)" << std::endl;
   bases();  // loaded outside the timed cases
   CaseGuard guard;
   Outcome out;
@@ -461,7 +489,8 @@ TEST(FailureRequestFuzz, DecideNeverAcceptsInvalidRequestsAndExplainsRejections)
     std::string problem = run_case(rng, out, trace);
     const double seconds = thread_cpu_seconds() - t0;
     guard.end_case();
-    if (problem.empty() && seconds > kCaseLimitS) problem = "took " + std::to_string(seconds) + " s of CPU time";
+    if (problem.empty() && seconds > kCaseLimitS)
+      problem = "took " + std::to_string(seconds) + " s of CPU time";
     if (problem.empty()) continue;
     if (++failures <= 10) {
       if (trace.size() > 4000) trace = "..." + trace.substr(trace.size() - 4000);

@@ -13,8 +13,8 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <csignal>
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -113,8 +113,8 @@ inline std::vector<std::uint64_t> case_indices(std::uint64_t default_cases) {
 class TempDir {
  public:
   explicit TempDir(const std::string& name) {
-    path_ = std::filesystem::path(::testing::TempDir()) /
-            ("cs-fuzz-" + name + "-" + std::to_string(::getpid()));
+    path_ =
+        std::filesystem::path(::testing::TempDir()) / ("cs-fuzz-" + name + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

@@ -139,7 +139,8 @@ const std::vector<Seed>& seeds() {
         if (e.path().extension() == ".yaml") files.push_back(e.path());
       }
       std::sort(files.begin(), files.end());  // directory order is not deterministic
-      for (const auto& f : files) out.push_back({std::string(dir) + "/" + f.filename().string(), read_text(f)});
+      for (const auto& f : files)
+        out.push_back({std::string(dir) + "/" + f.filename().string(), read_text(f)});
     }
     for (const Seed& s : std::vector<Seed>(out)) {
       if (s.text.find("\n# failures:\n") == std::string::npos) continue;
@@ -151,12 +152,17 @@ const std::vector<Seed>& seeds() {
     out.push_back({"rich (inline)", kRichScenario});
     // Paths to data (relative to the scenario: absolute here, the fuzzed copies live in a temporary folder).
     const std::string data = kSource + "/common/models/data";
-    out.push_back({"paths (inline)", "name: paths\nepoch: 2025-01-01T00:00:00Z\nstep_s: 10\nduration_s: 600\n"
-                                     "environment:\n  data_dir: " + data + "\n  atmosphere: {model: gost}\n"
-                                     "  magnetic_field: {model: igrf, degree: 10}\n"
-                                     "  space_weather: {table: " + data + "/atmosphere_exponential.md}\n"
-                                     "satellites:\n  - id: s\n    mass_kg: 1\n"
-                                     "    orbit: {elements: {altitude_m: 500e3}}\n"});
+    out.push_back({"paths (inline)",
+                   "name: paths\nepoch: 2025-01-01T00:00:00Z\nstep_s: 10\nduration_s: 600\n"
+                   "environment:\n  data_dir: " +
+                       data +
+                       "\n  atmosphere: {model: gost}\n"
+                       "  magnetic_field: {model: igrf, degree: 10}\n"
+                       "  space_weather: {table: " +
+                       data +
+                       "/atmosphere_exponential.md}\n"
+                       "satellites:\n  - id: s\n    mass_kg: 1\n"
+                       "    orbit: {elements: {altitude_m: 500e3}}\n"});
     return out;
   }();
   return all;
@@ -183,7 +189,8 @@ std::vector<std::string> donor_lines() {
 }
 
 std::size_t count_lines(const std::string& t) {
-  return static_cast<std::size_t>(std::count(t.begin(), t.end(), '\n')) + (t.empty() || t.back() == '\n' ? 0 : 1);
+  return static_cast<std::size_t>(std::count(t.begin(), t.end(), '\n')) +
+         (t.empty() || t.back() == '\n' ? 0 : 1);
 }
 
 // Loads the file; empty when the outcome meets the criteria, else what is wrong.
@@ -198,14 +205,16 @@ std::string judge(const std::string& path, const std::string& text, double& seco
     if (!p.empty()) problem = "accepted a scenario that breaks invariants:\n" + p.text();
   } catch (const ScenarioError& e) {
     const Problems p = rejection_problems(e, path, count_lines(text));
-    if (!p.empty()) problem = "unclear rejection '" + std::string(e.what()).substr(0, 300) + "':\n" + p.text();
+    if (!p.empty())
+      problem = "unclear rejection '" + std::string(e.what()).substr(0, 300) + "':\n" + p.text();
   } catch (const std::exception& e) {
     problem = std::string("threw ") + typeid(e).name() + " (not cs::ScenarioError): " + e.what();
   } catch (...) {
     problem = "threw something that is not a std::exception";
   }
   seconds = thread_cpu_seconds() - t0;
-  if (problem.empty() && seconds > kCaseLimitS) problem = "took " + std::to_string(seconds) + " s of CPU time";
+  if (problem.empty() && seconds > kCaseLimitS)
+    problem = "took " + std::to_string(seconds) + " s of CPU time";
   return problem;
 }
 
@@ -234,8 +243,8 @@ Stats run_cases(const std::string& test, std::uint64_t salt, std::uint64_t defau
     write_file(path, text);
     std::ostringstream note;
     note << test << ": seed " << seed << ", case " << i << " (" << ops << "), input " << path
-         << "\nrerun: CS_FUZZ_SEED=" << seed << " CS_FUZZ_CASE=" << i
-         << " fuzz_tests --gtest_filter='*" << test << "*'";
+         << "\nrerun: CS_FUZZ_SEED=" << seed << " CS_FUZZ_CASE=" << i << " fuzz_tests --gtest_filter='*"
+         << test << "*'";
     guard.begin_case(note.str());
     double seconds = 0;
     bool accepted = false;
@@ -257,17 +266,19 @@ Stats run_cases(const std::string& test, std::uint64_t salt, std::uint64_t defau
     ++st.failures;
     dir.keep();
     const std::string kept =
-        (dir.path() / ("failure-seed" + std::to_string(seed) + "-case" + std::to_string(i) + ".yaml")).string();
+        (dir.path() / ("failure-seed" + std::to_string(seed) + "-case" + std::to_string(i) + ".yaml"))
+            .string();
     std::filesystem::rename(path, kept);
     if (st.failures <= kMaxReportedFailures) {
       ADD_FAILURE() << note.str() << "\ninput kept as " << kept << "\n" << problem;
     }
   }
   std::cout << "[ fuzz     ] " << test << ": " << st.cases << " cases, " << st.accepted << " accepted, "
-            << st.failures << " failed; slowest case " << st.slowest_case << " took " << st.slowest_s << " s (CPU)"
-            << std::endl;
+            << st.failures << " failed; slowest case " << st.slowest_case << " took " << st.slowest_s
+            << " s (CPU)" << std::endl;
   for (const auto& [kind, n_s] : st.by_kind) {
-    std::cout << "[ fuzz     ]   " << kind << ": " << n_s.first << " cases, " << n_s.second << " s" << std::endl;
+    std::cout << "[ fuzz     ]   " << kind << ": " << n_s.first << " cases, " << n_s.second << " s"
+              << std::endl;
   }
   return st;
 }
@@ -329,7 +340,8 @@ TEST(ScenarioFuzz, HostileDocumentsFailClearly) {
       }
       case 3: {
         ops = "deep nesting";
-        const std::size_t depth = rng.chance(0.05) ? 100000 : std::vector<std::size_t>{100, 1999, 2000, 2001, 10000}[rng.below(5)];
+        const std::size_t depth =
+            rng.chance(0.05) ? 100000 : std::vector<std::size_t>{100, 1999, 2000, 2001, 10000}[rng.below(5)];
         text = rng.chance(0.5) ? head + "satellites: " + nested("[", "", "]", depth) + "\n"
                                : nested("{a: ", "1", "}", depth) + "\n";
         break;
@@ -346,8 +358,8 @@ TEST(ScenarioFuzz, HostileDocumentsFailClearly) {
       case 5: {
         ops = "hostile values in a valid head";
         text = head + "satellites:\n  - {id: a, mass_kg: " + mutator.hostile(rng) +
-               ", orbit: {elements: {altitude_m: " + mutator.hostile(rng) + "}}}\nfailures: " +
-               mutator.hostile(rng) + "\n";
+               ", orbit: {elements: {altitude_m: " + mutator.hostile(rng) +
+               "}}}\nfailures: " + mutator.hostile(rng) + "\n";
         break;
       }
       default: {

@@ -83,7 +83,8 @@ inline Problems scenario_invariants(const Scenario& sc) {
   p.positive("integrator.atol_velocity_m_s", sc.integrator.atol_velocity_m_s);
   p.check(std::isfinite(sc.integrator.max_step_s) && sc.integrator.max_step_s >= 0, "integrator.max_step_s");
   p.check(sc.run.domain_id >= 0 && sc.run.domain_id <= 232, "run.domain_id out of 0..232");
-  p.check(sc.run.realtime_factor >= 0 && std::isfinite(sc.run.realtime_factor), "run.realtime not finite >= 0");
+  p.check(sc.run.realtime_factor >= 0 && std::isfinite(sc.run.realtime_factor),
+          "run.realtime not finite >= 0");
   p.check(sc.run.grant_window_steps >= 1, "run.grant_window_steps < 1");
   p.check(sc.run.debug_publish_jitter_us >= 0 && sc.run.debug_publish_jitter_us <= 100000, "run jitter");
   p.check(sc.recording.chunk_size_kib >= 1, "recording.chunk_size_kib < 1");
@@ -205,7 +206,8 @@ inline Problems scenario_invariants(const Scenario& sc) {
       p.check(f.wheel >= 1 && f.wheel <= s->wheels->size(), at + ": wheel out of range");
     }
     p.check(std::isfinite(f.at_s) && f.at_s >= 0 && f.at_s < sc.duration_s, at + ": at_s not in the run");
-    p.check(failure_step(sc, f) < steps, at + ": takes effect at step " + std::to_string(failure_step(sc, f)) +
+    p.check(failure_step(sc, f) < steps, at + ": takes effect at step " +
+                                             std::to_string(failure_step(sc, f)) +
                                              ", not a step of the run (" + std::to_string(steps) + " steps)");
     p.finite(at + " magnitude_Nm", f.magnitude_Nm);
   }
@@ -255,9 +257,9 @@ inline Problems rejection_problems(const ScenarioError& e, const std::string& pa
   p.check(!what.empty(), "empty what()");
   p.check(e.file() == path, "file() is '" + e.file() + "', not the file loaded");
   p.check(e.line() > 0, "line() = " + std::to_string(e.line()) + " (no line)");
-  p.check(e.line() <= static_cast<int>(line_count) + 1,
-          "line() = " + std::to_string(e.line()) + " beyond the file's " + std::to_string(line_count) +
-              " lines");
+  p.check(
+      e.line() <= static_cast<int>(line_count) + 1,
+      "line() = " + std::to_string(e.line()) + " beyond the file's " + std::to_string(line_count) + " lines");
   p.check(e.column() > 0, "column() = " + std::to_string(e.column()));
   const std::string head =
       path + ":" + std::to_string(e.line()) + ":" + std::to_string(e.column()) + ": key '";

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstdint>
 #include <set>
 #include <string>
 #include <vector>
@@ -140,14 +140,13 @@ inline const std::vector<std::string>& hostile_scalars() {
       // non-finite and out-of-range numbers in every spelling
       "NaN", "nan", ".nan", ".NaN", ".NAN", ".inf", "-.inf", "+.inf", ".Inf", "inf", "-inf", "infinity",
       "1e309", "-1e309", "1e-400", "4.9e-324", "2.2250738585072014e-308", "1.7976931348623157e308",
-      "-1.7976931348623157e308", "1e308", "1e-308", "-1", "0", "-0", "-0.0", "+0", "+1", "0.0", "1", "2",
-      "3", "0x10", "0o17", "0b101", "1_000", "1,5", "1.5.5", "1e", "e5", ".", "-", "+", "--1", "1e+", "0.",
-      ".5", "5.", "1E3", "9223372036854775807", "9223372036854775808", "-9223372036854775808",
+      "-1.7976931348623157e308", "1e308", "1e-308", "-1", "0", "-0", "-0.0", "+0", "+1", "0.0", "1", "2", "3",
+      "0x10", "0o17", "0b101", "1_000", "1,5", "1.5.5", "1e", "e5", ".", "-", "+", "--1", "1e+", "0.", ".5",
+      "5.", "1E3", "9223372036854775807", "9223372036854775808", "-9223372036854775808",
       "-9223372036854775809", "18446744073709551615", "18446744073709551616", "-18446744073709551616",
-      "2147483647", "2147483648", "-2147483649", "4294967296", "99999999999999999999999999999999",
-      "1e12", "1e13", "1e15", "1e-12", "0.000000001", "232", "233", "100000", "100001", "1048576",
-      "1048577", "3600", "3600.0001", "0.01", "0.0099", "13", "14", "90", "180", "360", "0.9999999999999",
-      "1.0000000000001",
+      "2147483647", "2147483648", "-2147483649", "4294967296", "99999999999999999999999999999999", "1e12",
+      "1e13", "1e15", "1e-12", "0.000000001", "232", "233", "100000", "100001", "1048576", "1048577", "3600",
+      "3600.0001", "0.01", "0.0099", "13", "14", "90", "180", "360", "0.9999999999999", "1.0000000000001",
       // empty and null-like
       "", "''", "\"\"", "~", "null", "Null", "NULL", "true", "false", "True", "yes", "no", "on", "off", "y",
       "n",
@@ -163,9 +162,9 @@ inline const std::vector<std::string>& hostile_scalars() {
       "[[1, 2, 3], [4, 5, 6], [7, 8, 9]]", "[[1, 0, 0], [0, 1, 0], [0, 0, -1]]", "[[]]", "[{}]", "{a: 1}",
       "{x: [1]}", "{id: x}", "[{id: x}]", "[a, b]", "{? a}", "{a, b}", "[a: 1]", "- a", "- - -", "? a",
       // dates and names
-      "2012-13-45T99:99:99Z", "2012-01-01T00:00:00.Z", "0000-01-01", "9999-12-31T23:59:60.999Z",
-      "2012-02-30", "2012-01-01T24:00:00Z", "2012-01-01T00:00:00+01:00", "-2012-01-01", "12012-01-01",
-      "2012-1-1", "2012-01-01T00:00:00.99999999999999999999999Z",
+      "2012-13-45T99:99:99Z", "2012-01-01T00:00:00.Z", "0000-01-01", "9999-12-31T23:59:60.999Z", "2012-02-30",
+      "2012-01-01T24:00:00Z", "2012-01-01T00:00:00+01:00", "-2012-01-01", "12012-01-01", "2012-1-1",
+      "2012-01-01T00:00:00.99999999999999999999999Z",
       // syntax fragments
       "  ", "#", ": :", "a: b: c", "%", "@", "`", "\t", "\"unterminated", "'unterminated", "[unclosed",
       "{unclosed", "]", "}", ",", "&", "*", "!", "!!", "---", "...", "<<", "<<: *x", "=", "\\"};
@@ -174,18 +173,19 @@ inline const std::vector<std::string>& hostile_scalars() {
 
 inline const std::vector<std::string>& unicode_strings() {
   static const std::vector<std::string> v = {
-      "\xc3\xa9",                      // é
-      "\xe6\x97\xa5\xe6\x9c\xac",      // 日本
-      "\xf0\x9f\x9a\x80",              // rocket
-      "\xe2\x80\xae" "reversed",       // RTL override
-      "\xef\xbb\xbf",                  // BOM
-      "\xe2\x80\x8b",                  // zero-width space
-      "\xff\xfe",                      // invalid UTF-8
-      "\xc0\xaf",                      // overlong '/'
-      "\xed\xa0\x80",                  // lone surrogate
-      "\xf4\x90\x80\x80",              // beyond U+10FFFF
-      "\xc3",                          // truncated sequence
-      "a\xcc\x81",                     // combining accent
+      "\xc3\xa9",                  // é
+      "\xe6\x97\xa5\xe6\x9c\xac",  // 日本
+      "\xf0\x9f\x9a\x80",          // rocket
+      "\xe2\x80\xae"
+      "reversed",                                  // RTL override
+      "\xef\xbb\xbf",                              // BOM
+      "\xe2\x80\x8b",                              // zero-width space
+      "\xff\xfe",                                  // invalid UTF-8
+      "\xc0\xaf",                                  // overlong '/'
+      "\xed\xa0\x80",                              // lone surrogate
+      "\xf4\x90\x80\x80",                          // beyond U+10FFFF
+      "\xc3",                                      // truncated sequence
+      "a\xcc\x81",                                 // combining accent
       "\xd0\xb0\xd0\xbb\xd1\x8c\xd1\x84\xd0\xb0",  // альфа (Cyrillic look-alikes)
   };
   return v;
@@ -494,11 +494,33 @@ class ScenarioMutator {
   }
 
   void yaml_syntax(std::string& t, Rng& rng) const {
-    static const std::vector<std::string> kLines = {
-        "---\n", "...\n", "--- !!map\n", "%YAML 1.2\n", "%TAG ! tag:x:\n", "? complex\n", ": value\n",
-        "? [a, b]\n: c\n", "!!set\n", "<<: {a: 1}\n", "&top\n", "*top\n", "- \n", "-\n", "|\n", ">\n",
-        "'\n", "\"\n", "[\n", "{\n", "]\n", "}\n", "key with spaces: 1\n", "\"quoted key\": 1\n",
-        "? \n", "!!binary |\n  aGk=\n", "%YAML 9.9\n---\n"};
+    static const std::vector<std::string> kLines = {"---\n",
+                                                    "...\n",
+                                                    "--- !!map\n",
+                                                    "%YAML 1.2\n",
+                                                    "%TAG ! tag:x:\n",
+                                                    "? complex\n",
+                                                    ": value\n",
+                                                    "? [a, b]\n: c\n",
+                                                    "!!set\n",
+                                                    "<<: {a: 1}\n",
+                                                    "&top\n",
+                                                    "*top\n",
+                                                    "- \n",
+                                                    "-\n",
+                                                    "|\n",
+                                                    ">\n",
+                                                    "'\n",
+                                                    "\"\n",
+                                                    "[\n",
+                                                    "{\n",
+                                                    "]\n",
+                                                    "}\n",
+                                                    "key with spaces: 1\n",
+                                                    "\"quoted key\": 1\n",
+                                                    "? \n",
+                                                    "!!binary |\n  aGk=\n",
+                                                    "%YAML 9.9\n---\n"};
     auto lines = split_lines(t);
     const std::size_t at = rng.chance(0.2) ? 0 : rng.below(lines.size() + 1);
     if (!lines.empty() && lines.back().back() != '\n') lines.back() += '\n';

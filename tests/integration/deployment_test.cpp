@@ -28,9 +28,9 @@ std::string digest_of(const std::string& run_dir) {
 const std::string& plain_digest() {
   static const std::string digest = [] {
     const std::string out = temp_dir("deploy-plain");
-    CliRun r = run_cli({"run", kDefault, "--out", out + "/run", "--duration", kDuration, "--domain", "111",
-                        "--quiet"},
-                       out + "/cli.log", 180);
+    CliRun r = run_cli(
+        {"run", kDefault, "--out", out + "/run", "--duration", kDuration, "--domain", "111", "--quiet"},
+        out + "/cli.log", 180);
     EXPECT_EQ(r.exit_code, 0) << read_file(out + "/cli.log");
     return digest_of(out + "/run");
   }();
@@ -48,16 +48,21 @@ class NetnsHosts {
     prefix_ = "cs" + std::to_string(n);
     subnet_ = "10.231." + std::to_string(n) + ".";
     teardown();
-    ok_ = sh("ip link add " + bridge() + " type bridge") == 0 && sh("ip addr add " + subnet_ + "254/24 dev " + bridge()) == 0 &&
+    ok_ = sh("ip link add " + bridge() + " type bridge") == 0 &&
+          sh("ip addr add " + subnet_ + "254/24 dev " + bridge()) == 0 &&
           sh("ip link set " + bridge() + " up") == 0;
     const char* names[] = {"g", "a", "b"};
     for (int i = 0; i < 3 && ok_; ++i) {
-      const std::string ns = prefix_ + names[i], host_end = prefix_ + "h" + names[i], ns_end = prefix_ + "n" + names[i];
-      ok_ = sh("ip netns add " + ns) == 0 && sh("ip link add " + host_end + " type veth peer name " + ns_end) == 0 &&
-            sh("ip link set " + ns_end + " netns " + ns) == 0 && sh("ip link set " + host_end + " master " + bridge()) == 0 &&
+      const std::string ns = prefix_ + names[i], host_end = prefix_ + "h" + names[i],
+                        ns_end = prefix_ + "n" + names[i];
+      ok_ = sh("ip netns add " + ns) == 0 &&
+            sh("ip link add " + host_end + " type veth peer name " + ns_end) == 0 &&
+            sh("ip link set " + ns_end + " netns " + ns) == 0 &&
+            sh("ip link set " + host_end + " master " + bridge()) == 0 &&
             sh("ip link set " + host_end + " up") == 0 &&
             sh("ip -n " + ns + " addr add " + subnet_ + std::to_string(i + 1) + "/24 dev " + ns_end) == 0 &&
-            sh("ip -n " + ns + " link set " + ns_end + " up") == 0 && sh("ip -n " + ns + " link set lo up") == 0;
+            sh("ip -n " + ns + " link set " + ns_end + " up") == 0 &&
+            sh("ip -n " + ns + " link set lo up") == 0;
       veths_.push_back(host_end);
     }
   }
@@ -73,7 +78,8 @@ class NetnsHosts {
   // Returns what was applied, empty when nothing could be.
   std::string add_loss_and_delay() {
     bool netem = true;
-    for (const auto& v : veths_) netem = netem && sh("tc qdisc add dev " + v + " root netem loss 5% delay 1ms") == 0;
+    for (const auto& v : veths_)
+      netem = netem && sh("tc qdisc add dev " + v + " root netem loss 5% delay 1ms") == 0;
     if (netem) return "tc netem loss 5% delay 1ms";
     for (const auto& v : veths_) sh("tc qdisc del dev " + v + " root");
     for (const char* w : {"g", "a", "b"}) {
@@ -144,8 +150,8 @@ TEST(Deployment, PrintCommandsListsEachHostsProcesses) {
   std::ofstream(out + "/hosts.yaml") << "hosts:\n  ground: {address: 10.0.0.1}\n  sats: {address: 10.0.0.2}\n"
                                      << "place: {supervisor: ground, environment: ground, recorder: ground,\n"
                                      << "        satellites: sats}\n";
-  CliRun r = run_cli({"run", kDefault, "--out", out + "/run", "--domain", "114", "--hosts", out + "/hosts.yaml",
-                      "--print-commands"},
+  CliRun r = run_cli({"run", kDefault, "--out", out + "/run", "--domain", "114", "--hosts",
+                      out + "/hosts.yaml", "--print-commands"},
                      out + "/cli.log", 30);
   const std::string text = read_file(out + "/cli.log");
   ASSERT_EQ(r.exit_code, 0) << text;
@@ -162,7 +168,8 @@ TEST(Deployment, BadHostPlanIsRefusedWithFileAndLine) {
   std::ofstream(out + "/hosts.yaml") << "hosts:\n  ground: {address: 10.0.0.1}\n"
                                      << "place: {supervisor: ground, environment: ground, recorder: ground,\n"
                                      << "        satellites: moon}\n";
-  CliRun r = run_cli({"run", kDefault, "--out", out + "/run", "--hosts", out + "/hosts.yaml"}, out + "/cli.log", 30);
+  CliRun r =
+      run_cli({"run", kDefault, "--out", out + "/run", "--hosts", out + "/hosts.yaml"}, out + "/cli.log", 30);
   const std::string text = read_file(out + "/cli.log");
   EXPECT_EQ(r.exit_code, 2) << text;
   EXPECT_NE(text.find("hosts.yaml:4:"), std::string::npos) << text;
@@ -180,17 +187,18 @@ void run_across_namespaces(const std::string& name, const std::string& domain, b
   }
   const std::string out = temp_dir(name);
   const std::string hosts = net.write_hosts_yaml(out);
-  CliRun r = run_cli({"run", kDefault, "--out", out + "/run", "--duration", kDuration, "--domain", domain,
-                      "--hosts", hosts},
-                     out + "/cli.log", 280);
+  CliRun r = run_cli(
+      {"run", kDefault, "--out", out + "/run", "--duration", kDuration, "--domain", domain, "--hosts", hosts},
+      out + "/cli.log", 280);
   const std::string log = read_file(out + "/cli.log");
   ASSERT_EQ(r.exit_code, 0) << log;
   EXPECT_NE(log.find("hosts from"), std::string::npos) << log;
   EXPECT_EQ(digest_of(out + "/run"), plain_digest()) << log;
   // The satellites really were in their namespaces: each process binds only its host's address (SHM off),
   // which exists nowhere else — a satellite started outside its namespace fails at once ("no interface").
-  CliRun plan = run_cli({"run", kDefault, "--out", out + "/plan", "--domain", domain, "--hosts", hosts, "--print-commands"},
-                        out + "/plan.txt", 30);
+  CliRun plan = run_cli(
+      {"run", kDefault, "--out", out + "/plan", "--domain", domain, "--hosts", hosts, "--print-commands"},
+      out + "/plan.txt", 30);
   const std::string commands = read_file(out + "/plan.txt");
   const auto host_b = commands.find("# on host host-b");
   ASSERT_NE(host_b, std::string::npos) << commands;

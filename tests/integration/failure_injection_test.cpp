@@ -15,6 +15,7 @@
 
 #include "ProcessStatusPubSubTypes.h"
 #include "cli_process.h"
+#include "run_watch.h"
 #include "dds/qos_profiles.h"
 #include "dds/run_participant.h"
 #include "dds/topic_names.h"
@@ -26,30 +27,6 @@ namespace {
 const std::string kScenario = std::string(CS_SOURCE_DIR) + "/tests/integration/failure-injection-4sat.yaml";
 constexpr std::uint64_t kSteps = 300;
 
-// Waits until every satellite of a run on the domain has reached at least `step` (their ProcessStatus).
-bool wait_for_step(int domain, std::uint64_t step, double timeout_s) {
-  dds::ParticipantOptions po;
-  po.domain_id = domain;
-  po.name = "failure-injection-test";
-  dds::RunParticipant p(po, "");
-  auto* r = p.reader(p.topic<constellation::ProcessStatusPubSubType>(dds::kProcessStatusTopic),
-                     dds::latched_reader_qos(false, 64), "cs.*");
-  std::map<std::string, std::uint64_t> steps;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    constellation::ProcessStatus st;
-    eprosima::fastdds::dds::SampleInfo info;
-    while (r->take_next_sample(&st, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && st.role() == constellation::ROLE_SATELLITE)
-        steps[st.name().to_string()] = st.step();
-    }
-    bool all = steps.size() == 4;
-    for (const auto& [n, k] : steps) all = all && k >= step;
-    if (all) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // test polling, not simulator code
-  }
-  return false;
-}
 
 struct InjectResult {
   int exit_code = -1;
@@ -129,7 +106,7 @@ TEST(FailureInjection, InjectedIntoAPacedRunRecordedAndReproducedInBatch) {
   CliRun run =
       start_cli({"run", kScenario, "--out", run_dir, "--realtime", "20", "--domain", "80", "--quiet"},
                 out + "/run.log");
-  ASSERT_TRUE(wait_for_step(80, 20, 30)) << "the run did not reach step 20:\n" << read_file(out + "/run.log");
+  ASSERT_GE(lowest_satellite_step(80, 4, 20, 30), 20u) << "the run did not reach step 20:\n" << read_file(out + "/run.log");
 
   // A valid injection while it runs: accepted at a step beyond the grants given (so past step 20).
   const InjectResult off =

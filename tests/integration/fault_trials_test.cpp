@@ -1,5 +1,5 @@
-// Faults: kill -9 of each kind of process (satellite, environment, supervisor, recorder) at a random step of a
-// paced run, in repeated trials (seeded; CS_FAULT_SEED overrides, CS_FAULT_TRIALS sets trials per kind).
+// Faults: kill -9 of each kind of process (satellite, environment, supervisor, recorder) at a random step of
+// a paced run, in repeated trials (seeded; CS_FAULT_SEED overrides, CS_FAULT_TRIALS sets trials per kind).
 // Each trial checks: the launcher exits non-zero within the bound, naming the killed process and signal 9;
 // summary.json names it; no process of the run is left; no shared-memory segment of the run is left in
 // /dev/shm; the recording reads and holds every satellite state from step 0 up to the kill (for a killed
@@ -21,10 +21,11 @@
 
 #include "ProcessStatusPubSubTypes.h"
 #include "cli_process.h"
-#include "process/shm_leftovers.h"
+#include "run_watch.h"
 #include "dds/qos_profiles.h"
 #include "dds/run_participant.h"
 #include "dds/topic_names.h"
+#include "process/shm_leftovers.h"
 #include "recording/recording_file.h"
 
 namespace cs::test {
@@ -34,50 +35,11 @@ const std::string kDefault = std::string(CS_SOURCE_DIR) + "/scenarios/default.ya
 constexpr double kStepsPerWallSecond = 50;  // --realtime 50 with step_s = 1
 constexpr double kDetectionBound_s = 5.0;   // kill -> launcher exit, all stopped
 
-// The lowest step every satellite of the run on the domain has reported (ProcessStatus), waiting up to
-// timeout_s for it to reach `step`.
-std::uint64_t wait_for_step(int domain, std::uint64_t step, double timeout_s) {
-  dds::ParticipantOptions po;
-  po.domain_id = domain;
-  po.name = "fault-trials-test";
-  dds::RunParticipant p(po, "");
-  auto* r = p.reader(p.topic<constellation::ProcessStatusPubSubType>(dds::kProcessStatusTopic),
-                     dds::latched_reader_qos(false, 64), "cs.*");
-  std::map<std::string, std::uint64_t> steps;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    constellation::ProcessStatus st;
-    eprosima::fastdds::dds::SampleInfo info;
-    while (r->take_next_sample(&st, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && st.role() == constellation::ROLE_SATELLITE) steps[st.name().to_string()] = st.step();
-    }
-    std::uint64_t low = steps.size() == 3 ? UINT64_MAX : 0;
-    for (const auto& [n, k] : steps) low = std::min(low, k);
-    if (steps.size() == 3 && low >= step) return low;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // test polling, not simulator code
-  }
-  return 0;
-}
-
 std::set<std::string> shm_files() {
   std::set<std::string> out;
   for (const auto& e : std::filesystem::directory_iterator("/dev/shm")) {
     const std::string n = e.path().filename().string();
     if (n.find("fastrtps") != std::string::npos) out.insert(n);
-  }
-  return out;
-}
-
-// Files of /dev/shm that the given processes map now.
-std::set<std::string> shm_files_of(const std::vector<pid_t>& pids) {
-  std::set<std::string> out;
-  for (pid_t p : pids) {
-    std::ifstream maps("/proc/" + std::to_string(p) + "/maps");
-    std::string line;
-    while (std::getline(maps, line)) {
-      const auto at = line.find("/dev/shm/");
-      if (at != std::string::npos) out.insert(line.substr(at + 9, line.find(' ', at) - at - 9));
-    }
   }
   return out;
 }
@@ -110,7 +72,8 @@ std::map<std::string, std::set<std::uint64_t>> recorded_states(const std::string
   std::map<std::string, std::set<std::uint64_t>> out;
   recording::RecordingFile f(file);
   f.for_each(
-      [&](const recording::ChannelType&, const recording::McapMessageView&, const recording::DecodedMessage* d) {
+      [&](const recording::ChannelType&, const recording::McapMessageView&,
+          const recording::DecodedMessage* d) {
         if (d != nullptr) out[d->find("sat_id")->s].insert(d->find("step")->u);
       },
       {dds::kSatelliteStateTopic});
@@ -133,11 +96,12 @@ void run_trial(const Trial& t, int domain, int index) {
   SCOPED_TRACE("kill -9 of " + t.kind + " at step " + std::to_string(t.kill_step));
   const std::string out = temp_dir("fault-" + std::to_string(domain) + "-" + std::to_string(index));
   const std::set<std::string> shm_before = shm_files();
-  CliRun r = start_cli({"run", kDefault, "--out", out + "/run", "--realtime", "50", "--domain", std::to_string(domain)},
-                       out + "/cli.log");
+  CliRun r = start_cli(
+      {"run", kDefault, "--out", out + "/run", "--realtime", "50", "--domain", std::to_string(domain)},
+      out + "/cli.log");
   const std::vector<pid_t> kids = wait_for_children(r.pid, 6);
   ASSERT_EQ(kids.size(), 6u) << read_file(out + "/cli.log");
-  const std::uint64_t reached = wait_for_step(domain, t.kill_step, 60);
+  const std::uint64_t reached = lowest_satellite_step(domain, 3, t.kill_step, 60, wait_for_run_id(out + "/cli.log", 15));
   ASSERT_GE(reached, t.kill_step) << read_file(out + "/cli.log");
   // The victim: by its command line (--id for satellites).
   pid_t victim = -1;
@@ -146,15 +110,17 @@ void run_trial(const Trial& t, int domain, int index) {
     std::string argv((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
     const std::string exe = t.kind.rfind("satellite/", 0) == 0 ? "satellite" : t.kind;
     if (process_name(p) == exe &&
-        (exe != "satellite" || argv.find(std::string("--id") + '\0' + t.kind.substr(10) + '\0') != std::string::npos))
+        (exe != "satellite" ||
+         argv.find(std::string("--id") + '\0' + t.kind.substr(10) + '\0') != std::string::npos))
       victim = p;
   }
   ASSERT_GT(victim, 0);
-  const std::set<std::string> shm_ours = shm_files_of(kids);
+  const std::set<std::string> shm_ours = shm_files_mapped_by(kids);
   const auto killed_at = std::chrono::steady_clock::now();
   ASSERT_EQ(kill(victim, SIGKILL), 0);
   wait_cli(r, 30);
-  const double detected_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
+  const double detected_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
   std::cout << "[ fault ] " << t.kind << " killed at step >= " << reached << ": launcher exit " << r.exit_code
             << " after " << detected_s << " s\n";
   const std::string text = read_file(out + "/cli.log");
@@ -170,17 +136,20 @@ void run_trial(const Trial& t, int domain, int index) {
   for (const auto& f : leftovers(shm_before, shm_ours, domain)) ADD_FAILURE() << "left in /dev/shm: " << f;
   // Every state before the kill is in the recording (it reads even when the recorder was killed).
   const auto states = recorded_states(out + "/run/recording.mcap");
-  const std::uint64_t flushed_lag = t.kind == "recorder" ? static_cast<std::uint64_t>(2 * kStepsPerWallSecond) : 0;
+  const std::uint64_t flushed_lag =
+      t.kind == "recorder" ? static_cast<std::uint64_t>(2 * kStepsPerWallSecond) : 0;
   for (const char* sat : {"chief", "deputy", "polar"}) {
     const std::uint64_t n = states.count(sat) ? gapless_prefix(states.at(sat)) : 0;
-    EXPECT_GE(n + flushed_lag, reached) << sat << ": states 0.." << n << " recorded, kill after step " << reached;
+    EXPECT_GE(n + flushed_lag, reached)
+        << sat << ": states 0.." << n << " recorded, kill after step " << reached;
   }
 }
 
 std::vector<Trial> trials_of(const std::string& kind, int domain) {
   const char* seed_env = std::getenv("CS_FAULT_SEED");
   const char* n_env = std::getenv("CS_FAULT_TRIALS");
-  const unsigned seed = seed_env ? static_cast<unsigned>(std::stoul(seed_env)) : 20261213u + static_cast<unsigned>(domain);
+  const unsigned seed =
+      seed_env ? static_cast<unsigned>(std::stoul(seed_env)) : 20261213u + static_cast<unsigned>(domain);
   const int n = n_env ? std::stoi(n_env) : 2;
   std::mt19937 rng(seed);
   std::uniform_int_distribution<std::uint64_t> step(20, 300);

@@ -1,9 +1,9 @@
-// Malformed and hostile DDS samples on a running run's topics (issue 7, "Bad input"): a foreign participant and
-// impostors named like the run's own processes publish states of an unknown satellite, states with the wrong
-// step, NaN states, duplicates of a real satellite's key, environment samples into a satellite's partition,
-// forged grants and a forged "finished" status. Every one is rejected with a "sample_rejected" event by the
-// process that reads it, no process crashes, the impostors leaving is not taken for a lost process, and the
-// digest equals that of an undisturbed run. DDS domains 120-121.
+// Malformed and hostile DDS samples on a running run's topics (issue 7, "Bad input"): a foreign participant
+// and impostors named like the run's own processes publish states of an unknown satellite, states with the
+// wrong step, NaN states, duplicates of a real satellite's key, environment samples into a satellite's
+// partition, forged grants and a forged "finished" status. Every one is rejected with a "sample_rejected"
+// event by the process that reads it, no process crashes, the impostors leaving is not taken for a lost
+// process, and the digest equals that of an undisturbed run. DDS domains 120-121.
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -20,6 +20,7 @@
 #include "RunControlPubSubTypes.h"
 #include "SatelliteStatePubSubTypes.h"
 #include "cli_process.h"
+#include "run_watch.h"
 #include "dds/qos_profiles.h"
 #include "dds/run_participant.h"
 #include "dds/service_node.h"
@@ -32,10 +33,6 @@ namespace {
 const std::string kScenario = std::string(CS_SOURCE_DIR) + "/tests/integration/failure-injection-4sat.yaml";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string run_id_in(const std::string& log) {
-  std::smatch m;
-  return std::regex_search(log, m, std::regex("constellation: run ([0-9a-f-]+) of")) ? m[1].str() : "";
-}
 
 // One hostile participant: writers on the run's topics (and alpha's sample partition) with the services' QoS.
 struct Rogue {
@@ -108,11 +105,7 @@ TEST(HostileSamples, AreRejectedWithEventsAndChangeNothing) {
   const std::string out = temp_dir("hostile");
   CliRun run = start_cli({"run", kScenario, "--out", out + "/run", "--realtime", "10", "--domain", "120"},
                          out + "/run.log");
-  std::string run_id;
-  for (int i = 0; i < 150 && run_id.empty(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    run_id = run_id_in(read_file(out + "/run.log"));
-  }
+  const std::string run_id = wait_for_run_id(out + "/run.log", 15);
   ASSERT_FALSE(run_id.empty()) << read_file(out + "/run.log");
   std::this_thread::sleep_for(std::chrono::seconds(6));  // the run is stepping (about 10 steps a second)
   {
@@ -160,10 +153,11 @@ TEST(HostileSamples, AreRejectedWithEventsAndChangeNothing) {
   EXPECT_TRUE(any_of("satellite/alpha", "cs/run_control"));
   EXPECT_TRUE(any_of("supervisor", "cs/process_status"));
 
-  CliRun ref = run_cli({"run", kScenario, "--out", out + "/ref", "--domain", "121", "--quiet"}, out + "/ref.log",
-                       200);
+  CliRun ref =
+      run_cli({"run", kScenario, "--out", out + "/ref", "--domain", "121", "--quiet"}, out + "/ref.log", 200);
   ASSERT_EQ(ref.exit_code, 0) << read_file(out + "/ref.log");
-  EXPECT_EQ(summary.value("state_digest", "a"), read_json(out + "/ref/summary.json").value("state_digest", "b"));
+  EXPECT_EQ(summary.value("state_digest", "a"),
+            read_json(out + "/ref/summary.json").value("state_digest", "b"));
 }
 
 }  // namespace

@@ -38,9 +38,11 @@ TEST(DeploymentKeys, DefaultsKeepEverythingOnThisHost) {
 }
 
 TEST(DeploymentKeys, TransportSettingsAndSecurityAreCarried) {
-  const Scenario sc = load_scenario_text(kHead + "security: on\nrun: {transport: discovery-server, interface: lo, "
-                                                 "discovery_server: 10.0.0.1:11811, shared_memory: false}\n",
-                                         "s.yaml");
+  const Scenario sc =
+      load_scenario_text(kHead +
+                             "security: on\nrun: {transport: discovery-server, interface: lo, "
+                             "discovery_server: 10.0.0.1:11811, shared_memory: false}\n",
+                         "s.yaml");
   EXPECT_EQ(sc.run.transport.kind, Transport::kDiscoveryServer);
   EXPECT_EQ(sc.run.transport.interface, "lo");
   EXPECT_EQ(sc.run.transport.discovery_server, "10.0.0.1:11811");
@@ -72,7 +74,8 @@ TEST(HostPlan, PlacesEveryProcess) {
   const Scenario sc = load_scenario_text(kHead, "s.yaml");
   const HostPlan p = load_host_plan_text(
       "launcher_address: 10.0.0.254\nshared_memory: false\n"
-      "hosts:\n  g: {address: 10.0.0.1, exec: ip netns exec g}\n  h: {address: 10.0.0.2, exec: [ssh, -tt, h]}\n"
+      "hosts:\n  g: {address: 10.0.0.1, exec: ip netns exec g}\n  h: {address: 10.0.0.2, exec: [ssh, -tt, "
+      "h]}\n"
       "place: {supervisor: g, environment: g, recorder: h, satellites: {default: h, a: g}}\n",
       "hosts.yaml", sc);
   EXPECT_EQ(p.host_for("satellite/a").name, "g");

@@ -77,7 +77,8 @@ TEST(ScenarioErrors, UnknownKeyListsAllowedKeys) {
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 10, 1, "no_such_key_check");
   EXPECT_EQ(c.what,
             "inline.yaml:10:1: key 'no_such_key_check': unknown key (allowed here: name, epoch, step_s, "
-            "duration_s, constants, environment, integrator, run, security, recording, failures, satellites, formation)");
+            "duration_s, constants, environment, integrator, run, security, recording, failures, satellites, "
+            "formation)");
 }
 
 TEST(ScenarioErrors, UnknownKeySuggestsClosest) {
@@ -311,7 +312,8 @@ TEST(ScenarioErrors, UnknownChoiceSuggestsClosest) {
   const Caught c = load_error(kHead + kSatA + "run:\n  transport: tcp\n");
   EXPECT_SCENARIO_ERROR(c, "inline.yaml", 11, 14, "run.transport");
   EXPECT_EQ(c.what,
-            "inline.yaml:11:14: key 'run.transport': expected one of shm, udp-localhost, udp, local, lan, discovery-server; got 'tcp', did "
+            "inline.yaml:11:14: key 'run.transport': expected one of shm, udp-localhost, udp, local, lan, "
+            "discovery-server; got 'tcp', did "
             "you mean 'udp'?");
 }
 

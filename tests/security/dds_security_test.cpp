@@ -1,17 +1,17 @@
 // DDS Security enforced by Fast DDS between participants of this test process (SHM only, domains 105-107):
-// valid identities exchange samples; an unsecured participant, one from another CA, and identities without the
-// permission get nothing through; a satellite's environment samples stay in its own partition; every role can
-// create exactly the endpoints of its process. Every wait is bounded.
+// valid identities exchange samples; an unsecured participant, one from another CA, and identities without
+// the permission get nothing through; a satellite's environment samples stay in its own partition; every role
+// can create exactly the endpoints of its process. Every wait is bounded.
 #include <chrono>
 #include <iostream>
 #include <map>
 #include <regex>
 #include <set>
 
+#include <gtest/gtest.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <gtest/gtest.h>
 
 #include "EnvironmentSamplePubSubTypes.h"
 #include "FailureRequestPubSubTypes.h"
@@ -90,7 +90,8 @@ struct SampleTally {
   }
 };
 
-void write_request(fdds::DataWriter* w, const std::string& run_id, const std::string& requester, unsigned id) {
+void write_request(fdds::DataWriter* w, const std::string& run_id, const std::string& requester,
+                   unsigned id) {
   constellation::FailureRequest q;
   q.run_id(run_id);
   q.requester(requester);
@@ -146,8 +147,8 @@ class Intruders : public ::testing::Test {
     pki_ = make_run_pki(dir_.sub("pki"), run_, kExchangeDomain, run_security_roles({"a"}, run_));
     sup_ = std::make_unique<dds::RunParticipant>(
         options(kExchangeDomain, "supervisor@" + run_, pki_.dir, kSupervisorIdentity), run_);
-    inj_ = std::make_unique<dds::RunParticipant>(options(kExchangeDomain, "inject/ok", pki_.dir, kInjectIdentity),
-                                                 run_);
+    inj_ = std::make_unique<dds::RunParticipant>(
+        options(kExchangeDomain, "inject/ok", pki_.dir, kInjectIdentity), run_);
     reader_ = sup_->reader(request_topic(*sup_), dds::latched_reader_qos(true, 1));
     writer_ = inj_->writer(request_topic(*inj_), dds::latched_writer_qos(true));
     ASSERT_TRUE(wait_for([&] { return matched(reader_) == 1 && matched(writer_) == 1; }, 10.0));
@@ -156,7 +157,8 @@ class Intruders : public ::testing::Test {
   // Both write for `seconds`; returns the intruder writer's largest matched count seen.
   int write_both(fdds::DataWriter* intruder, double seconds) {
     int most = 0;
-    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(seconds * 1e3));
+    const auto end =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(seconds * 1e3));
     unsigned i = 0;
     while (std::chrono::steady_clock::now() < end) {
       ++i;
@@ -201,9 +203,11 @@ TEST_F(Intruders, ParticipantWithoutSecurityGetsNothingThrough) {
 
 TEST_F(Intruders, IdentityFromAnotherCaGetsNothingThrough) {
   // Same run id, same identity names and subjects, same domain: only the CA differs.
-  const RunPki other = make_run_pki(dir_.sub("other"), run_, kExchangeDomain, run_security_roles({"a"}, run_));
+  const RunPki other =
+      make_run_pki(dir_.sub("other"), run_, kExchangeDomain, run_security_roles({"a"}, run_));
   dds::RunParticipant fake_inject(options(kExchangeDomain, "inject/fake", other.dir, kInjectIdentity), run_);
-  dds::RunParticipant fake_sup(options(kExchangeDomain, "supervisor@fake", other.dir, kSupervisorIdentity), run_);
+  dds::RunParticipant fake_sup(options(kExchangeDomain, "supervisor@fake", other.dir, kSupervisorIdentity),
+                               run_);
   auto* w = fake_inject.writer(request_topic(fake_inject), dds::latched_writer_qos(true));
   auto* r = fake_sup.reader(request_topic(fake_sup), dds::latched_reader_qos(true, 1));
   // The two fakes share their CA: they do match each other (so the files are valid), never the genuine pair.
@@ -224,8 +228,9 @@ TEST_F(Intruders, SatelliteCannotPublishFailureRequests) {
                           run_);
   fdds::Topic* t = request_topic(sat);
   EXPECT_EQ(sat.publisher()->create_datawriter(t, dds::latched_writer_qos(true)), nullptr);
-  EXPECT_EQ(sat.publisher(dds::satellite_partition(run_, "a"))->create_datawriter(t, dds::latched_writer_qos(true)),
-            nullptr);
+  EXPECT_EQ(
+      sat.publisher(dds::satellite_partition(run_, "a"))->create_datawriter(t, dds::latched_writer_qos(true)),
+      nullptr);
   EXPECT_THROW(sat.writer(t, dds::latched_writer_qos(true)), std::runtime_error);
   EXPECT_EQ(sat.subscriber()->create_datareader(t, dds::latched_reader_qos(true, 1)), nullptr);
   // What it may create: its state writer. It reaches nothing of the supervisor's request reader.
@@ -249,9 +254,10 @@ TEST_F(Intruders, TamperedPermissionsRefuseTheParticipant) {
   std::string p7s = test::read_text(pki_.permissions_p7s(kLauncherIdentity));
   const auto at = p7s.find("<subscribe>");
   ASSERT_NE(at, std::string::npos);
-  p7s.replace(at, 11, "<publish>\n          <topics>\n            <topic>*</topic>\n          </topics>\n"
-                      "          <partitions>\n            <partition>*</partition>\n          </partitions>\n"
-                      "        </publish>\n        <subscribe>");
+  p7s.replace(at, 11,
+              "<publish>\n          <topics>\n            <topic>*</topic>\n          </topics>\n"
+              "          <partitions>\n            <partition>*</partition>\n          </partitions>\n"
+              "        </publish>\n        <subscribe>");
   test::write_text(pki_.permissions_p7s(kLauncherIdentity), p7s);
   EXPECT_THROW(dds::RunParticipant(options(kExchangeDomain, "launcher", pki_.dir, kLauncherIdentity), run_),
                std::runtime_error);
@@ -279,13 +285,14 @@ class Partitions : public ::testing::Test {
     tap_ = rec_->subscriber_in({dds::run_partition(run_), dds::run_partition(run_) + ".sat.*"})
                ->create_datareader(sample_topic(*rec_), dds::stream_reader_qos(2));
     ASSERT_NE(tap_, nullptr);
-    ASSERT_TRUE(wait_for([&] { return matched(reader_a_) == 1 && matched(reader_b_) == 1 && matched(tap_) == 2; },
-                         10.0))
+    ASSERT_TRUE(wait_for(
+        [&] { return matched(reader_a_) == 1 && matched(reader_b_) == 1 && matched(tap_) == 2; }, 10.0))
         << matched(reader_a_) << " " << matched(reader_b_) << " " << matched(tap_);
   }
 
   std::unique_ptr<dds::RunParticipant> participant(const std::string& name, const std::string& identity) {
-    return std::make_unique<dds::RunParticipant>(options(kPartitionDomain, name + run_, pki_.dir, identity), run_);
+    return std::make_unique<dds::RunParticipant>(options(kPartitionDomain, name + run_, pki_.dir, identity),
+                                                 run_);
   }
   static fdds::Topic* sample_topic(dds::RunParticipant& p) {
     return p.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic);
@@ -319,9 +326,11 @@ TEST_F(Partitions, SatelliteReadsOnlyItsOwnPartition) {
   fdds::Topic* t = sample_topic(*sat_a_);
   EXPECT_EQ(sat_a_->subscriber(part("b"))->create_datareader(t, dds::stream_reader_qos(2)), nullptr);
   EXPECT_EQ(sat_a_->subscriber()->create_datareader(t, dds::stream_reader_qos(2)), nullptr);  // run partition
-  EXPECT_EQ(sat_a_->subscriber_in({dds::run_partition(run_) + ".sat.*"})->create_datareader(t, dds::stream_reader_qos(2)),
+  EXPECT_EQ(sat_a_->subscriber_in({dds::run_partition(run_) + ".sat.*"})
+                ->create_datareader(t, dds::stream_reader_qos(2)),
             nullptr);
-  EXPECT_EQ(sat_a_->subscriber_in({part("a"), part("b")})->create_datareader(t, dds::stream_reader_qos(2)), nullptr);
+  EXPECT_EQ(sat_a_->subscriber_in({part("a"), part("b")})->create_datareader(t, dds::stream_reader_qos(2)),
+            nullptr);
   // And it cannot forge samples for the other satellite.
   EXPECT_EQ(sat_a_->publisher(part("b"))->create_datawriter(t, dds::stream_writer_qos()), nullptr);
 
@@ -340,8 +349,8 @@ TEST_F(Partitions, SatelliteReadsOnlyItsOwnPartition) {
 }
 
 // A reader created in the satellite's own partition and then moved to another satellite's partition with
-// set_qos: the local check is not repeated, but the environment's writer checks the reader's permissions again
-// on the updated discovery data and must not match it.
+// set_qos: the local check is not repeated, but the environment's writer checks the reader's permissions
+// again on the updated discovery data and must not match it.
 TEST_F(Partitions, MovingAReaderToAnotherPartitionWithSetQosGetsNothing) {
   fdds::SubscriberQos q = fdds::SUBSCRIBER_QOS_DEFAULT;
   q.partition().push_back(part("a").c_str());
@@ -438,15 +447,16 @@ TEST(RolePermissions, EachRoleCanCreateExactlyItsProcessEndpoints) {
   };
   std::set<std::string> all;
   for (const auto& [t, type] : type_of_topic()) all.insert(t);
-  const Expected satellite = {
-      with(node_pub, {kSatelliteStateTopic, kAdcsTelemetryTopic, kRelativeStateTopic, kAttitudeCommandTopic,
-                      kFormationTelemetryTopic}),
-      with(node_sub, {kEnvironmentModelTopic, kSatelliteStateTopic, kAttitudeCommandTopic, kRelativeStateTopic})};
+  const Expected satellite = {with(node_pub, {kSatelliteStateTopic, kAdcsTelemetryTopic, kRelativeStateTopic,
+                                              kAttitudeCommandTopic, kFormationTelemetryTopic}),
+                              with(node_sub, {kEnvironmentModelTopic, kSatelliteStateTopic,
+                                              kAttitudeCommandTopic, kRelativeStateTopic})};
   const std::map<std::string, Expected> expected = {
       {kSupervisorIdentity,
        {with(node_pub, {kRunControlTopic, kFailureDecisionTopic}),
         with(node_sub, {kProcessStatusTopic, kFailureRequestTopic})}},
-      {kEnvironmentIdentity, {with(node_pub, {kEnvironmentModelTopic}), with(node_sub, {kSatelliteStateTopic})}},
+      {kEnvironmentIdentity,
+       {with(node_pub, {kEnvironmentModelTopic}), with(node_sub, {kSatelliteStateTopic})}},
       {kRecorderIdentity, {node_pub, all}},
       {kLauncherIdentity, {{}, {kProcessStatusTopic}}},
       {kInjectIdentity, {{kFailureRequestTopic}, {kFailureDecisionTopic, kRunControlTopic}}},
@@ -458,7 +468,8 @@ TEST(RolePermissions, EachRoleCanCreateExactlyItsProcessEndpoints) {
   const RunPki pki = make_run_pki(d.sub("pki"), run, kLocalChecksDomain, run_security_roles({"a", "b"}, run));
   ASSERT_EQ(pki.identities.size(), expected.size());
   const std::vector<std::string> rp = {run_partition(run)};
-  fdds::Log::SetCategoryFilter(std::regex("^$"));  // the ~150 refusals below are expected: keep stdout readable
+  fdds::Log::SetCategoryFilter(
+      std::regex("^$"));  // the ~150 refusals below are expected: keep stdout readable
   for (const auto& [id, e] : expected) {
     SCOPED_TRACE(id);
     Probe p(options(kLocalChecksDomain, id + "@" + run, pki.dir, id), run);

@@ -1,5 +1,6 @@
-// The run's PKI and signed documents checked with openssl itself (certificate chain, RFC 2253 subject equal to
-// the grant's subject_name, S/MIME signatures), the policy table, the error messages and the generation cost.
+// The run's PKI and signed documents checked with openssl itself (certificate chain, RFC 2253 subject equal
+// to the grant's subject_name, S/MIME signatures), the policy table, the error messages and the generation
+// cost.
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -50,7 +51,8 @@ std::set<std::pair<std::string, std::string>> grants(const SecurityRole& r, bool
   return g;
 }
 
-std::set<std::string> identities_that_publish(const std::vector<SecurityRole>& roles, const std::string& topic) {
+std::set<std::string> identities_that_publish(const std::vector<SecurityRole>& roles,
+                                              const std::string& topic) {
   std::set<std::string> ids;
   for (const auto& r : roles) {
     for (const auto& [t, p] : grants(r, true)) {
@@ -120,7 +122,8 @@ TEST_F(PkiTest, KeysAreEcP256AndPrivate) {
 
 TEST_F(PkiTest, SignedDocumentsVerifyAgainstTheCa) {
   std::vector<std::pair<std::string, std::string>> docs = {{pki_->governance_p7s(), pki_->governance_xml()}};
-  for (const auto& id : pki_->identities) docs.push_back({pki_->permissions_p7s(id), pki_->permissions_xml(id)});
+  for (const auto& id : pki_->identities)
+    docs.push_back({pki_->permissions_p7s(id), pki_->permissions_xml(id)});
   for (const auto& [p7s, xml] : docs) {
     std::string out = run_openssl({"smime", "-verify", "-in", p7s, "-CAfile", pki_->ca_cert(), "-text"});
     out.erase(std::remove(out.begin(), out.end(), '\r'), out.end());
@@ -148,8 +151,8 @@ TEST_F(PkiTest, GovernanceSaysWhatTheRunNeeds) {
                         "metadata_protection_kind", "data_protection_kind"})
     EXPECT_EQ(xml_element(g, k), "ENCRYPT") << k;
   EXPECT_EQ(xml_element(g, "topic_expression"), "*");
-  for (const char* k : {"enable_discovery_protection", "enable_liveliness_protection", "enable_read_access_control",
-                        "enable_write_access_control"})
+  for (const char* k : {"enable_discovery_protection", "enable_liveliness_protection",
+                        "enable_read_access_control", "enable_write_access_control"})
     EXPECT_EQ(xml_element(g, k), "true") << k;
   const std::string p = test::read_text(pki_->permissions_xml("inject"));
   EXPECT_NE(p.find("<default>DENY</default>"), std::string::npos);
@@ -177,8 +180,10 @@ TEST(SecurityRoles, PolicyOfTheIssue) {
   EXPECT_EQ(identities_that_publish(roles, dds::kRunControlTopic), std::set<std::string>{"supervisor"});
   EXPECT_EQ(identities_that_publish(roles, dds::kFailureDecisionTopic), std::set<std::string>{"supervisor"});
   EXPECT_EQ(identities_that_publish(roles, dds::kFailureRequestTopic), std::set<std::string>{"inject"});
-  EXPECT_EQ(identities_that_publish(roles, dds::kEnvironmentSampleTopic), std::set<std::string>{"environment"});
-  EXPECT_EQ(identities_that_publish(roles, dds::kEnvironmentModelTopic), std::set<std::string>{"environment"});
+  EXPECT_EQ(identities_that_publish(roles, dds::kEnvironmentSampleTopic),
+            std::set<std::string>{"environment"});
+  EXPECT_EQ(identities_that_publish(roles, dds::kEnvironmentModelTopic),
+            std::set<std::string>{"environment"});
   // Satellites: only what satellites publish; environment samples only in their own partition.
   for (const std::string sat : {"a", "b"}) {
     const auto& r = role_of(roles, "sat-" + sat);
@@ -187,9 +192,10 @@ TEST(SecurityRoles, PolicyOfTheIssue) {
       pub.insert(t);
       EXPECT_EQ(p, rp);
     }
-    EXPECT_EQ(pub, (std::set<std::string>{dds::kProcessStatusTopic, dds::kEventTopic, dds::kSatelliteStateTopic,
-                                          dds::kAdcsTelemetryTopic, dds::kRelativeStateTopic,
-                                          dds::kAttitudeCommandTopic, dds::kFormationTelemetryTopic}));
+    EXPECT_EQ(pub,
+              (std::set<std::string>{dds::kProcessStatusTopic, dds::kEventTopic, dds::kSatelliteStateTopic,
+                                     dds::kAdcsTelemetryTopic, dds::kRelativeStateTopic,
+                                     dds::kAttitudeCommandTopic, dds::kFormationTelemetryTopic}));
     for (const auto& [t, p] : grants(r, false)) {
       if (t == dds::kEnvironmentSampleTopic) {
         EXPECT_EQ(p, dds::satellite_partition(run, sat));
@@ -201,13 +207,14 @@ TEST(SecurityRoles, PolicyOfTheIssue) {
   // Launcher: process status only, read only.
   const auto& launcher = role_of(roles, "launcher");
   EXPECT_TRUE(grants(launcher, true).empty());
-  EXPECT_EQ(grants(launcher, false), (std::set<std::pair<std::string, std::string>>{{"cs/process_status", rp}}));
+  EXPECT_EQ(grants(launcher, false),
+            (std::set<std::pair<std::string, std::string>>{{"cs/process_status", rp}}));
   // Recorder: every topic in the run and (literally) the satellite wildcard; writes status and events only.
   const auto& rec = role_of(roles, "recorder");
   EXPECT_EQ(grants(rec, false).size(), 12u * 2u);
   EXPECT_TRUE(grants(rec, false).count({dds::kEnvironmentSampleTopic, rp + ".sat.*"}));
-  EXPECT_EQ(grants(rec, true), (std::set<std::pair<std::string, std::string>>{{"cs/process_status", rp},
-                                                                              {"cs/event", rp}}));
+  EXPECT_EQ(grants(rec, true),
+            (std::set<std::pair<std::string, std::string>>{{"cs/process_status", rp}, {"cs/event", rp}}));
 }
 
 TEST(SecurityRoles, IdentityNames) {
@@ -238,7 +245,8 @@ TEST(OpensslRunner, FailureNamesTheCommandAndQuotesStderr) {
   }
   EXPECT_THROW(run_program({"/nonexistent/program"}), std::runtime_error);
   EXPECT_EQ(run_program({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"}).exit_code, 3);
-  EXPECT_EQ(command_line({"/usr/bin/openssl", "req", "-subj", "/O=a b"}), "/usr/bin/openssl req -subj '/O=a b'");
+  EXPECT_EQ(command_line({"/usr/bin/openssl", "req", "-subj", "/O=a b"}),
+            "/usr/bin/openssl req -subj '/O=a b'");
 }
 
 // Cost of the generation (printed, not asserted).

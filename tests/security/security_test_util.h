@@ -38,8 +38,9 @@ class TempDir {
 
 // Polls pred every 20 ms until it holds or timeout_s passed; returns its last value.
 inline bool wait_for(const std::function<bool()>& pred, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                                                std::chrono::duration<double>(timeout_s));
+  const auto deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(timeout_s));
   while (!pred()) {
     if (std::chrono::steady_clock::now() >= deadline) return pred();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -1,0 +1,232 @@
+// deployment_bench: what deployment choices cost, and the soak (issue 7; a measurement, not a ctest test;
+// docs/benchmark.md "Deployment").
+//
+//   deployment_bench [--satellites N] [--duration S]
+//       the same scenario over shm (the baseline, in the same run), local, discovery-server, and DDS Security
+//       (--secure): sim s / wall s, ratio to the baseline, start-up, and the digest (must be equal)
+//   deployment_bench --soak [--satellites 64] [--duration 86400]
+//       one long recorded run: speed, the resident memory of the run's processes early and late (growth),
+//       and the recorder's exact count of satellite states against N · (steps + 1)
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "bench_scenario.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct RunResult {
+  bool ok = false;
+  double speed = 0;      // sim s / wall s (stepping)
+  double startup_s = 0;  // until the first grant
+  std::string digest;
+  std::string dir;
+};
+
+std::string read_file(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string write_scenario(const std::string& dir, int n, double duration_s, int domain) {
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  cs::bench::BenchScenarioParams p;
+  p.satellites = n;
+  p.duration_s = duration_s;
+  p.domain_id = domain;
+  p.recording = true;
+  std::ofstream(dir + "/scenario.yaml") << cs::bench::bench_scenario_yaml(p);
+  return dir + "/scenario.yaml";
+}
+
+RunResult read_result(const std::string& out) {
+  RunResult r;
+  r.dir = out;
+  std::ifstream f(out + "/summary.json");
+  if (!f) return r;
+  const auto j = nlohmann::json::parse(f);
+  r.ok = j.value("status", "") == "completed";
+  r.speed = j.value("sim_seconds_per_wall_second", 0.0);
+  r.startup_s = j.value("startup_wall_seconds", 0.0);
+  r.digest = j.value("state_digest", "");
+  return r;
+}
+
+RunResult run_with(const std::string& scenario, const std::string& out, const std::string& extra) {
+  const std::string cmd = std::string(CS_BIN_DIR) + "/constellation run " + scenario + " --out " + out +
+                          " --quiet " + extra + " > " + out + ".log 2>&1";
+  std::filesystem::remove_all(out);
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << "deployment_bench: run failed: " << cmd << "\n" << read_file(out + ".log");
+    return {};
+  }
+  return read_result(out);
+}
+
+int compare_transports(int n, double duration_s, const std::string& work) {
+  const std::string scenario = write_scenario(work, n, duration_s, 150);
+  struct Variant {
+    const char* name;
+    std::string args;
+  };
+  const std::vector<Variant> variants{{"shm (baseline)", "--transport shm --domain 150"},
+                                      {"local", "--transport local --domain 151"},
+                                      {"discovery-server", "--transport discovery-server --domain 152"},
+                                      {"secure (local + DDS Security)", "--secure --domain 153"}};
+  std::cout
+      << "deployment_bench: " << n << " satellites, " << duration_s
+      << " s simulated, dt = 1 s, recorder on; best of 2 runs each\n\n"
+      << "| transport | sim s / wall s | ratio to shm | start-up | digest |\n|---|---:|---:|---:|---|\n";
+  double baseline = 0;
+  std::string digest0;
+  int bad = 0;
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    RunResult best;
+    for (int rep = 0; rep < 2; ++rep) {
+      RunResult r =
+          run_with(scenario, work + "/run" + std::to_string(i) + "-" + std::to_string(rep), variants[i].args);
+      if (r.ok && r.speed > best.speed) best = r;
+    }
+    if (!best.ok) {
+      std::cout << "| " << variants[i].name << " | failed | | | |\n";
+      ++bad;
+      continue;
+    }
+    if (i == 0) {
+      baseline = best.speed;
+      digest0 = best.digest;
+    }
+    const bool same = best.digest == digest0;
+    bad += same ? 0 : 1;
+    std::printf("| %s | %.0fx | %.2f | %.2f s | %s |\n", variants[i].name, best.speed,
+                baseline > 0 ? best.speed / baseline : 0.0, best.startup_s,
+                same ? "= baseline" : ("DIFFERENT " + best.digest.substr(0, 12)).c_str());
+  }
+  std::cout << "\ncost of DDS Security = shm speed / secure speed (in the table: 1 / ratio)\n";
+  return bad == 0 ? 0 : 1;
+}
+
+// Resident memory (VmRSS, KiB) of the descendants of `root`, by process name.
+std::map<std::string, long> rss_of_descendants(pid_t root) {
+  std::map<pid_t, pid_t> parent;
+  std::map<pid_t, std::string> name;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string d = e.path().filename().string();
+    if (d.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream st(e.path() / "stat");
+    std::string line;
+    if (!std::getline(st, line)) continue;
+    const auto open = line.find('('), close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    parent[std::stoi(d)] = ppid;
+    name[std::stoi(d)] = line.substr(open + 1, close - open - 1);
+  }
+  std::map<std::string, long> out;
+  for (const auto& [pid, pp] : parent) {
+    pid_t p = pid;
+    while (p > 1 && p != root) p = parent.count(p) ? parent[p] : 0;
+    if (p != root || pid == root) continue;
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    std::string l;
+    while (std::getline(status, l)) {
+      if (l.rfind("VmRSS:", 0) == 0) out[name[pid]] += std::stol(l.substr(6));
+    }
+  }
+  return out;
+}
+
+int soak(int n, double duration_s, const std::string& work) {
+  const std::string scenario = write_scenario(work, n, duration_s, 154);
+  const std::string out = work + "/soak";
+  std::cout << "deployment_bench --soak: " << n << " satellites, " << duration_s
+            << " s simulated (dt = 1 s), recorder on, shm\n";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string exe = std::string(CS_BIN_DIR) + "/constellation";
+    const std::string log = out + ".log";
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    ::execl(exe.c_str(), exe.c_str(), "run", scenario.c_str(), "--out", out.c_str(), "--domain", "154",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto t0 = Clock::now();
+  std::vector<std::pair<double, std::map<std::string, long>>> samples;
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    std::this_thread::sleep_for(std::chrono::seconds(5));
+    auto rss = rss_of_descendants(pid);
+    if (!rss.empty()) samples.emplace_back(std::chrono::duration<double>(Clock::now() - t0).count(), rss);
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const RunResult r = read_result(out);
+  if (!r.ok || samples.size() < 4) {
+    std::cerr << "deployment_bench: soak run failed\n" << read_file(out + ".log");
+    return 1;
+  }
+  // Early: the first sample after a fifth of the run (start-up and the first chunks behind); late: the last
+  // full sample (before processes start leaving).
+  const auto& early = samples[samples.size() / 5];
+  std::size_t last = samples.size() - 1;
+  while (last > 0 && samples[last].second.size() < early.second.size()) --last;
+  const auto& late = samples[last];
+  std::printf("speed %.1fx real time (%.0f s wall), start-up %.2f s, digest %s\n", r.speed, wall, r.startup_s,
+              r.digest.substr(0, 16).c_str());
+  std::printf("| process | RSS at %.0f s | RSS at %.0f s | growth |\n|---|---:|---:|---:|\n", early.first,
+              late.first);
+  for (const auto& [name, kib] : early.second) {
+    const long after = late.second.count(name) ? late.second.at(name) : 0;
+    std::printf("| %s (all) | %.1f MB | %.1f MB | %+.1f MB (%+.1f %%) |\n", name.c_str(), kib / 1024.0,
+                after / 1024.0, (after - kib) / 1024.0, kib > 0 ? 100.0 * (after - kib) / kib : 0.0);
+  }
+  // The recorder's own count of satellite states against what the run must have produced.
+  const std::string rec = read_file(out + "/logs/recorder.log");
+  std::smatch m;
+  const auto expected = static_cast<long long>(n) * (static_cast<long long>(duration_s) + 1);
+  long long recorded = -1;
+  if (std::regex_search(rec, m, std::regex(R"(cs/satellite_state: (\d+))")))
+    recorded = std::stoll(m[1].str());
+  std::printf("satellite states recorded: %lld of %lld expected (%s)\n", recorded, expected,
+              recorded == expected ? "exact" : "MISMATCH");
+  return recorded == expected ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"deployment_bench: transports and DDS Security against shm; --soak: a long recorded run"};
+  int n = 0;
+  double duration = 0;
+  bool soak_mode = false;
+  std::string work = "/tmp/cs-deployment-bench";
+  app.add_option("--satellites", n, "satellites (default 8; 64 with --soak)");
+  app.add_option("--duration", duration, "simulated seconds (default 3000; 86400 with --soak)");
+  app.add_flag("--soak", soak_mode, "one long recorded run: memory growth and exact sample counts");
+  app.add_option("--work-dir", work, "where the runs go")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (soak_mode) return soak(n > 0 ? n : 64, duration > 0 ? duration : 86400, work);
+  return compare_transports(n > 0 ? n : 8, duration > 0 ? duration : 3000, work);
+}

@@ -1,0 +1,18 @@
+// Test helpers that watch a running run from outside: its id in the launcher's output, and how far its
+// satellites have stepped (their ProcessStatus on the run's DDS domain).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace cs::test {
+
+// The run id the launcher printed ("constellation: run <id> of ..."), waiting up to timeout_s; "" if none.
+std::string wait_for_run_id(const std::string& launcher_log, double timeout_s);
+
+// The lowest step that all `satellites` satellites of the run on the domain have reported, once it reaches
+// `step` (waiting up to timeout_s); 0 when it does not in time. With run_id, only that run's statuses count.
+std::uint64_t lowest_satellite_step(int domain, std::size_t satellites, std::uint64_t step, double timeout_s,
+                                    const std::string& run_id = "");
+
+}  // namespace cs::test
