@@ -90,20 +90,23 @@ void ServiceNode::on_participant_discovery(fdds::DomainParticipant*, Participant
   const auto& prefix = info.info.m_guid.guidPrefix;
   std::lock_guard<std::mutex> lock(peers_mutex_);
   if (info.status == ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) {
-    if (!claimed_.insert(proc).second) {
+    // The first participant under a name owns it for good (discovered again after a lease expired under
+    // load, it is still the owner); another one with the same name is an impostor.
+    const auto [owner, first] = owner_of_name_.emplace(proc, prefix);
+    if (!first && owner->second != prefix) {
       std::cerr << name_ << ": ignoring a second participant named " << proc << "@" << run_id_
                 << " (an impostor or a stale process)" << std::endl;
       foreign_.insert(prefix);
       return;
     }
     process_of_prefix_[prefix] = proc;
+    foreign_.erase(prefix);
     present_.insert(proc);
     peers_changed_.notify_all();
   } else if (info.status == ParticipantDiscoveryInfo::REMOVED_PARTICIPANT ||
              info.status == ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) {
-    auto it = process_of_prefix_.find(prefix);
-    if (it == process_of_prefix_.end()) return;  // an impostor left: nothing of the run is lost
-    process_of_prefix_.erase(it);
+    // Its samples still in flight keep their sender: the mapping stays.
+    if (!process_of_prefix_.count(prefix)) return;  // an impostor left: nothing of the run is lost
     present_.erase(proc);
     lost_.push_back(proc);
     wake_.set_trigger_value(true);

@@ -91,8 +91,8 @@ class ServiceNode : public fdds::DomainParticipantListener {
   std::mutex peers_mutex_;
   std::set<std::string> present_;
   std::vector<std::string> lost_;
-  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> process_of_prefix_;  // first claim wins
-  std::set<std::string> claimed_;                                                    // names with an owner
+  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> process_of_prefix_;  // owners only
+  std::map<std::string, eprosima::fastrtps::rtps::GuidPrefix_t> owner_of_name_;      // first claim wins
   std::set<eprosima::fastrtps::rtps::GuidPrefix_t> foreign_;  // senders found to be outside the run
   std::condition_variable peers_changed_;
   std::atomic<std::uint64_t> rejected_{0};

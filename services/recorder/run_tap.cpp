@@ -118,11 +118,18 @@ void RunTap::on_participant_discovery(fdds::DomainParticipant*, ParticipantDisco
   if (info.status != ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
   const std::string proc = dds::process_of_participant(info.info.m_participantName.to_string(), run_id_);
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!run_processes_.count(proc) || !claimed_.insert(proc).second) {
-    foreign_.insert(info.info.m_guid.guidPrefix);
+  const auto& prefix = info.info.m_guid.guidPrefix;
+  if (!run_processes_.count(proc)) {
+    foreign_.insert(prefix);
     return;
   }
-  process_of_prefix_[info.info.m_guid.guidPrefix] = proc;
+  // The first participant under a name owns it (also when discovered again); a second one is an impostor.
+  const auto [owner, first] = owner_of_name_.emplace(proc, prefix);
+  if (!first && owner->second != prefix) {
+    foreign_.insert(prefix);
+    return;
+  }
+  process_of_prefix_[prefix] = proc;
 }
 
 // A writer not yet discovered counts as the run's: its participant's discovery can trail its first samples.

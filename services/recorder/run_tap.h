@@ -77,7 +77,7 @@ class RunTap : public fdds::DomainParticipantListener {
   std::map<std::string, TappedTopic> pending_;  // discovered, no reader yet
   std::set<std::string> known_topics_;          // pending or read
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> process_of_prefix_;  // first claim wins
-  std::set<std::string> claimed_;
+  std::map<std::string, eprosima::fastrtps::rtps::GuidPrefix_t> owner_of_name_;
   std::set<eprosima::fastrtps::rtps::GuidPrefix_t> foreign_;  // participants that are not the run's
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::set<eprosima::fastrtps::rtps::GUID_t>> matched_;
   std::vector<std::unique_ptr<TopicReader>> readers_;

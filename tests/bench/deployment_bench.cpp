@@ -187,9 +187,9 @@ int soak(int n, double duration_s, const std::string& work) {
     std::cerr << "deployment_bench: soak run failed\n" << read_file(out + ".log");
     return 1;
   }
-  // Early: the first sample after a fifth of the run (start-up and the first chunks behind); late: the last
-  // full sample (before processes start leaving).
-  const auto& early = samples[samples.size() / 5];
+  // Early: the first sample after two fifths of the run (start-up behind, and the writers' histories, 1000
+  // steps deep, full when the run has 2500 steps or more); late: the last full sample (before processes leave).
+  const auto& early = samples[samples.size() * 2 / 5];
   std::size_t last = samples.size() - 1;
   while (last > 0 && samples[last].second.size() < early.second.size()) --last;
   const auto& late = samples[last];
