@@ -58,37 +58,27 @@ int matched(fdds::DataWriter* w) {
   return s.current_count;
 }
 
-// Failure requests received, by requester.
-struct RequestTally {
-  std::map<std::string, int> by_requester;
+// Samples received, counted by a key of theirs (the requester of a failure request, the satellite of an
+// environment sample).
+template <class Sample, std::string (*KeyOf)(const Sample&)>
+struct Tally {
+  std::map<std::string, int> by_key;
   void drain(fdds::DataReader* r) {
-    constellation::FailureRequest q;
-    fdds::SampleInfo info;
-    while (r->take_next_sample(&q, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) ++by_requester[q.requester().to_string()];
-    }
-  }
-  int count(const std::string& who) const {
-    auto it = by_requester.find(who);
-    return it == by_requester.end() ? 0 : it->second;
-  }
-};
-
-// Environment samples received, by satellite id.
-struct SampleTally {
-  std::map<std::string, int> by_sat;
-  void drain(fdds::DataReader* r) {
-    constellation::EnvironmentSample s;
+    Sample s;
     fdds::SampleInfo info;
     while (r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) ++by_sat[s.sat_id().to_string()];
+      if (info.valid_data) ++by_key[KeyOf(s)];
     }
   }
-  int count(const std::string& sat) const {
-    auto it = by_sat.find(sat);
-    return it == by_sat.end() ? 0 : it->second;
+  int count(const std::string& key) const {
+    auto it = by_key.find(key);
+    return it == by_key.end() ? 0 : it->second;
   }
 };
+std::string requester_of(const constellation::FailureRequest& q) { return q.requester().to_string(); }
+std::string satellite_of(const constellation::EnvironmentSample& e) { return e.sat_id().to_string(); }
+using RequestTally = Tally<constellation::FailureRequest, requester_of>;
+using SampleTally = Tally<constellation::EnvironmentSample, satellite_of>;
 
 void write_request(fdds::DataWriter* w, const std::string& run_id, const std::string& requester,
                    unsigned id) {
@@ -245,7 +235,7 @@ TEST_F(Intruders, SatelliteCannotPublishFailureRequests) {
   }
   write_both(nullptr, 2.0);
   EXPECT_EQ(matched(reader_), 1);
-  EXPECT_EQ(tally_.by_requester.size(), 1u);  // "genuine" only
+  EXPECT_EQ(tally_.by_key.size(), 1u);  // "genuine" only
   EXPECT_GT(tally_.count("genuine"), 5);
 }
 
