@@ -7,6 +7,7 @@
 #include "FormationTelemetryPubSubTypes.h"
 #include "RelativeStatePubSubTypes.h"
 #include "SatelliteStatePubSubTypes.h"
+#include "dds/matched_count.h"
 #include "dds/message_conversions.h"
 #include "dds/qos_profiles.h"
 #include "dds/sample_checks.h"
@@ -19,16 +20,6 @@ namespace fdds = eprosima::fastdds::dds;
 
 Vec3 vec3(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
-int matched_readers(fdds::DataWriter* w) {
-  fdds::PublicationMatchedStatus s;
-  w->get_publication_matched_status(s);
-  return s.current_count;
-}
-int matched_writers(fdds::DataReader* r) {
-  fdds::SubscriptionMatchedStatus s;
-  r->get_subscription_matched_status(s);
-  return s.current_count;
-}
 }  // namespace
 
 FormationLink::FormationLink(const Scenario& sc, const SatelliteSpec& self, dds::ServiceNode& node,
@@ -70,14 +61,14 @@ FormationLink::FormationLink(const Scenario& sc, const SatelliteSpec& self, dds:
 
 bool FormationLink::matched(int recorders) const {
   if (is_deputy_) {
-    return matched_writers(chief_state_reader_) >= 1 && matched_writers(command_reader_) >= 1 &&
-           matched_readers(relative_writer_) >= 1 + recorders;
+    return dds::matched_count(chief_state_reader_) >= 1 && dds::matched_count(command_reader_) >= 1 &&
+           dds::matched_count(relative_writer_) >= 1 + recorders;
   }
   if (is_chief_) {
     const int deputies = static_cast<int>(deputy_ids_.size());
-    return matched_writers(relative_reader_) >= deputies &&
-           matched_readers(command_writer_) >= deputies + recorders &&
-           matched_readers(telemetry_writer_) >= recorders;
+    return dds::matched_count(relative_reader_) >= deputies &&
+           dds::matched_count(command_writer_) >= deputies + recorders &&
+           dds::matched_count(telemetry_writer_) >= recorders;
   }
   return true;
 }

@@ -16,6 +16,7 @@
 #include "EnvironmentSamplePubSubTypes.h"
 #include "FailureRequestPubSubTypes.h"
 #include "SatelliteStatePubSubTypes.h"
+#include "dds/matched_count.h"
 #include "dds/qos_profiles.h"
 #include "dds/raw_payload_type.h"
 #include "dds/run_participant.h"
@@ -46,17 +47,7 @@ dds::ParticipantOptions options(int domain, const std::string& name, const std::
   return o;
 }
 
-int matched(fdds::DataReader* r) {
-  fdds::SubscriptionMatchedStatus s;
-  r->get_subscription_matched_status(s);
-  return s.current_count;
-}
-
-int matched(fdds::DataWriter* w) {
-  fdds::PublicationMatchedStatus s;
-  w->get_publication_matched_status(s);
-  return s.current_count;
-}
+using dds::matched_count;
 
 // Samples received, counted by a key of theirs (the requester of a failure request, the satellite of an
 // environment sample).
@@ -111,8 +102,8 @@ TEST(SecureDds, ValidIdentitiesMatchAndExchange) {
   auto* reader = sup.reader(request_topic(sup), dds::latched_reader_qos(true, 1));
   auto* writer = inj.writer(request_topic(inj), dds::latched_writer_qos(true));
   t0 = std::chrono::steady_clock::now();
-  ASSERT_TRUE(wait_for([&] { return matched(reader) == 1 && matched(writer) == 1; }, 10.0))
-      << "reader matched " << matched(reader) << ", writer matched " << matched(writer);
+  ASSERT_TRUE(wait_for([&] { return matched_count(reader) == 1 && matched_count(writer) == 1; }, 10.0))
+      << "reader matched " << matched_count(reader) << ", writer matched " << matched_count(writer);
   std::cout << "secure writer/reader matched after " << test::ms_since(t0) << " ms (authentication included)"
             << std::endl;
   for (unsigned i = 1; i <= 5; ++i) write_request(writer, run, "inject-test", i);
@@ -141,7 +132,7 @@ class Intruders : public ::testing::Test {
         options(kExchangeDomain, "inject/ok", pki_.dir, kInjectIdentity), run_);
     reader_ = sup_->reader(request_topic(*sup_), dds::latched_reader_qos(true, 1));
     writer_ = inj_->writer(request_topic(*inj_), dds::latched_writer_qos(true));
-    ASSERT_TRUE(wait_for([&] { return matched(reader_) == 1 && matched(writer_) == 1; }, 10.0));
+    ASSERT_TRUE(wait_for([&] { return matched_count(reader_) == 1 && matched_count(writer_) == 1; }, 10.0));
   }
 
   // Both write for `seconds`; returns the intruder writer's largest matched count seen.
@@ -155,13 +146,28 @@ class Intruders : public ::testing::Test {
       write_request(writer_, run_, "genuine", i);
       if (intruder != nullptr) {
         write_request(intruder, run_, "intruder", i);
-        most = std::max(most, matched(intruder));
+        most = std::max(most, matched_count(intruder));
       }
       tally_.drain(reader_);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     tally_.drain(reader_);
     return most;
+  }
+
+  // The intruders' writer w and reader r (sharing their own credentials) match only each other: the genuine
+  // pair hears only itself, the intruders' reader only the intruder.
+  void expect_apart(fdds::DataWriter* w, fdds::DataReader* r) {
+    EXPECT_EQ(write_both(w, 3.0), 1);
+    EXPECT_EQ(matched_count(reader_), 1);  // the genuine inject only
+    EXPECT_EQ(matched_count(writer_), 1);  // the genuine supervisor only
+    EXPECT_EQ(matched_count(r), 1);
+    EXPECT_EQ(tally_.count("intruder"), 0);
+    EXPECT_GT(tally_.count("genuine"), 10);
+    RequestTally heard;
+    heard.drain(r);
+    EXPECT_EQ(heard.count("genuine"), 0);
+    EXPECT_GT(heard.count("intruder"), 0);
   }
 
   TempDir dir_;
@@ -179,16 +185,7 @@ TEST_F(Intruders, ParticipantWithoutSecurityGetsNothingThrough) {
   auto* w = plain_inject.writer(request_topic(plain_inject), dds::latched_writer_qos(true));
   auto* r = plain_sup.reader(request_topic(plain_sup), dds::latched_reader_qos(true, 1));
   // The two unsecured ones match each other (so they work), never the secure pair.
-  EXPECT_EQ(write_both(w, 3.0), 1);
-  EXPECT_EQ(matched(reader_), 1);  // the genuine inject only
-  EXPECT_EQ(matched(writer_), 1);  // the genuine supervisor only
-  EXPECT_EQ(matched(r), 1);
-  EXPECT_EQ(tally_.count("intruder"), 0);
-  EXPECT_GT(tally_.count("genuine"), 10);
-  RequestTally heard;
-  heard.drain(r);
-  EXPECT_EQ(heard.count("genuine"), 0);
-  EXPECT_GT(heard.count("intruder"), 0);
+  expect_apart(w, r);
 }
 
 TEST_F(Intruders, IdentityFromAnotherCaGetsNothingThrough) {
@@ -201,16 +198,7 @@ TEST_F(Intruders, IdentityFromAnotherCaGetsNothingThrough) {
   auto* w = fake_inject.writer(request_topic(fake_inject), dds::latched_writer_qos(true));
   auto* r = fake_sup.reader(request_topic(fake_sup), dds::latched_reader_qos(true, 1));
   // The two fakes share their CA: they do match each other (so the files are valid), never the genuine pair.
-  EXPECT_EQ(write_both(w, 3.0), 1);
-  EXPECT_EQ(matched(reader_), 1);
-  EXPECT_EQ(matched(writer_), 1);
-  EXPECT_EQ(matched(r), 1);
-  EXPECT_EQ(tally_.count("intruder"), 0);
-  EXPECT_GT(tally_.count("genuine"), 10);
-  RequestTally heard;
-  heard.drain(r);
-  EXPECT_EQ(heard.count("genuine"), 0);
-  EXPECT_GT(heard.count("intruder"), 0);
+  expect_apart(w, r);
 }
 
 TEST_F(Intruders, SatelliteCannotPublishFailureRequests) {
@@ -234,7 +222,7 @@ TEST_F(Intruders, SatelliteCannotPublishFailureRequests) {
     EXPECT_TRUE(state->write(&s));
   }
   write_both(nullptr, 2.0);
-  EXPECT_EQ(matched(reader_), 1);
+  EXPECT_EQ(matched_count(reader_), 1);
   EXPECT_EQ(tally_.by_key.size(), 1u);  // "genuine" only
   EXPECT_GT(tally_.count("genuine"), 5);
 }
@@ -276,8 +264,11 @@ class Partitions : public ::testing::Test {
                ->create_datareader(sample_topic(*rec_), dds::stream_reader_qos(2));
     ASSERT_NE(tap_, nullptr);
     ASSERT_TRUE(wait_for(
-        [&] { return matched(reader_a_) == 1 && matched(reader_b_) == 1 && matched(tap_) == 2; }, 10.0))
-        << matched(reader_a_) << " " << matched(reader_b_) << " " << matched(tap_);
+        [&] {
+          return matched_count(reader_a_) == 1 && matched_count(reader_b_) == 1 && matched_count(tap_) == 2;
+        },
+        10.0))
+        << matched_count(reader_a_) << " " << matched_count(reader_b_) << " " << matched_count(tap_);
   }
 
   std::unique_ptr<dds::RunParticipant> participant(const std::string& name, const std::string& identity) {
@@ -348,7 +339,7 @@ TEST_F(Partitions, MovingAReaderToAnotherPartitionWithSetQosGetsNothing) {
   ASSERT_NE(sub, nullptr);
   fdds::DataReader* r = sub->create_datareader(sample_topic(*sat_a_), dds::stream_reader_qos(2));
   ASSERT_NE(r, nullptr);
-  ASSERT_TRUE(wait_for([&] { return matched(r) == 1; }, 10.0));
+  ASSERT_TRUE(wait_for([&] { return matched_count(r) == 1; }, 10.0));
   q.partition().clear();
   q.partition().push_back(part("b").c_str());
   const ReturnCode_t rc = sub->set_qos(q);
@@ -362,8 +353,8 @@ TEST_F(Partitions, MovingAReaderToAnotherPartitionWithSetQosGetsNothing) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   got.drain(r);
-  std::cout << "after the move: matched " << matched(r) << ", samples of b " << got.count("b") << ", of a "
-            << got.count("a") << std::endl;
+  std::cout << "after the move: matched " << matched_count(r) << ", samples of b " << got.count("b")
+            << ", of a " << got.count("a") << std::endl;
   EXPECT_EQ(got.count("b"), 0);
 }
 
