@@ -58,11 +58,28 @@ bool orphan(const std::filesystem::path& lock, const std::string& segment) {
 }
 }  // namespace
 
+namespace {
+const std::regex& port_file() {
+  static const std::regex r(R"((?:sem\.)?fastrtps_port(\d+)(?:_mutex|_sl|_el)?)");
+  return r;
+}
+}  // namespace
+
+std::set<std::string> with_port_companions(const std::set<std::string>& mapped) {
+  std::set<std::string> out = mapped;
+  for (const auto& f : mapped) {
+    std::smatch m;
+    if (!std::regex_match(f, m, port_file())) continue;
+    const std::string port = "fastrtps_port" + m[1].str();
+    out.insert({port, "sem." + port + "_mutex", port + "_sl", port + "_el"});
+  }
+  return out;
+}
+
 std::vector<std::string> remove_unmapped_shm_ports(int domain_id, const std::string& dir) {
   const long first = 7400 + 250L * domain_id;
-  static const std::regex port_file(R"((?:sem\.)?fastrtps_port(\d+)(?:_mutex|_sl|_el)?)");
   static const std::regex orphan_lock(R"((fastrtps_[0-9a-f]{16})_el)");
-  const std::set<std::string> mapped = mapped_shm_files();
+  const std::set<std::string> in_use = with_port_companions(mapped_shm_files());
   std::vector<std::string> removed;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
@@ -72,9 +89,9 @@ std::vector<std::string> remove_unmapped_shm_ports(int domain_id, const std::str
       if (std::filesystem::remove(e.path(), ec)) removed.push_back(name);
       continue;
     }
-    if (!std::regex_match(name, m, port_file)) continue;
+    if (!std::regex_match(name, m, port_file())) continue;
     const long port = std::stol(m[1].str());
-    if (port < first || port >= first + 250 || mapped.count(name)) continue;
+    if (port < first || port >= first + 250 || in_use.count(name)) continue;
     if (std::filesystem::remove(e.path(), ec)) removed.push_back(name);
   }
   return removed;

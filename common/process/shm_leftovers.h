@@ -17,8 +17,14 @@ namespace cs {
 std::set<std::string> mapped_shm_files();
 std::set<std::string> shm_files_mapped_by(const std::vector<pid_t>& pids);
 
-// Removes the unmapped port files of one domain from `dir` (default /dev/shm), and the lock files
-// (fastrtps_<id>_el) whose data segment is gone, which the clean leaves too; returns the names removed.
+// Files in use: `mapped` plus the companions (sem.<port>_mutex, <port>_sl, <port>_el) of every port segment
+// in it. Fast DDS opens a port's mutex only while it opens the port, so a live port's mutex is mapped by
+// nobody most of the time and must not be taken for a leftover.
+std::set<std::string> with_port_companions(const std::set<std::string>& mapped);
+
+// Removes the port files of one domain that are not in use (with_port_companions of the mapped files) from
+// `dir` (default /dev/shm), and the lock files (fastrtps_<id>_el) whose data segment is gone, which the clean
+// leaves too; returns the names removed.
 std::vector<std::string> remove_unmapped_shm_ports(int domain_id, const std::string& dir = "/dev/shm");
 
 }  // namespace cs

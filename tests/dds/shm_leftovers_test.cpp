@@ -1,6 +1,6 @@
 // remove_unmapped_shm_ports (common/process/shm_leftovers.h): exactly the port files of the given domain
-// that no process maps are removed, and lock files of data segments already gone; other domains' ports,
-// live data segments with their locks, and other files stay.
+// that no process uses (maps, or maps the port of) are removed, and lock files of data segments already gone;
+// other domains' ports, live data segments with their locks, and other files stay.
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -49,11 +49,18 @@ TEST(ShmLeftovers, AMappedSegmentIsSeenAndKept) {
   ASSERT_EQ(::ftruncate(fd, 4096), 0);
   void* p = ::mmap(nullptr, 4096, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
   ASSERT_NE(p, MAP_FAILED);
+  // Its mutex, which Fast DDS maps only while opening the port: in use as long as the port is.
+  const std::string mutex = "sem." + name + "_mutex";
+  std::ofstream("/dev/shm/" + mutex) << "x";
   EXPECT_TRUE(mapped_shm_files().count(name));
+  EXPECT_FALSE(mapped_shm_files().count(mutex));
+  EXPECT_TRUE(with_port_companions(mapped_shm_files()).count(mutex));
   EXPECT_TRUE(remove_unmapped_shm_ports(230).empty());
   ::munmap(p, 4096);
   ::close(fd);
-  EXPECT_EQ(remove_unmapped_shm_ports(230), std::vector<std::string>{name});
+  auto removed = remove_unmapped_shm_ports(230);
+  std::sort(removed.begin(), removed.end());
+  EXPECT_EQ(removed, (std::vector<std::string>{name, mutex}));
 }
 
 }  // namespace

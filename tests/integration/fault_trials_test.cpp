@@ -21,12 +21,12 @@
 
 #include "ProcessStatusPubSubTypes.h"
 #include "cli_process.h"
-#include "run_watch.h"
 #include "dds/qos_profiles.h"
 #include "dds/run_participant.h"
 #include "dds/topic_names.h"
 #include "process/shm_leftovers.h"
 #include "recording/recording_file.h"
+#include "run_watch.h"
 
 namespace cs::test {
 namespace {
@@ -51,7 +51,7 @@ std::vector<std::string> leftovers(const std::set<std::string>& before, const st
                                    int domain) {
   const std::regex port(R"((?:sem\.)?fastrtps_port(\d+).*)");
   const long first_port = 7400 + 250L * domain;
-  const std::set<std::string> mapped = mapped_shm_files();
+  const std::set<std::string> mapped = with_port_companions(mapped_shm_files());
   std::vector<std::string> out;
   for (const auto& f : shm_files()) {
     if (before.count(f) || mapped.count(f)) continue;
@@ -101,7 +101,8 @@ void run_trial(const Trial& t, int domain, int index) {
       out + "/cli.log");
   const std::vector<pid_t> kids = wait_for_children(r.pid, 6);
   ASSERT_EQ(kids.size(), 6u) << read_file(out + "/cli.log");
-  const std::uint64_t reached = lowest_satellite_step(domain, 3, t.kill_step, 60, wait_for_run_id(out + "/cli.log", 15));
+  const std::uint64_t reached =
+      lowest_satellite_step(domain, 3, t.kill_step, 60, wait_for_run_id(out + "/cli.log", 15));
   ASSERT_GE(reached, t.kill_step) << read_file(out + "/cli.log");
   // The victim: by its command line (--id for satellites).
   pid_t victim = -1;
