@@ -1,5 +1,6 @@
 # One folder per executable. Each links the shared service plumbing (cs_dds) and the models it runs.
-add_executable(satellite satellite/main.cpp satellite/satellite_service.cpp satellite/formation_link.cpp)
+add_executable(satellite satellite/main.cpp satellite/satellite_service.cpp satellite/formation_link.cpp
+                         satellite/step_journal.cpp)
 target_link_libraries(satellite PRIVATE cs_dds cs_sim cs_models cs_digest)
 
 add_executable(environment environment/main.cpp environment/environment_service.cpp)

@@ -43,7 +43,10 @@ fdds::DataWriterQos stream_writer_qos() {
 fdds::DataReaderQos stream_reader_qos(int max_instances) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  // Transient-local: a satellite restarted from its checkpoint (--restart-on-failure) receives the steps
+  // since the checkpoint from its partners' writer histories. Every reader of a run is matched before step 0
+  // is written, so on a start this changes nothing.
+  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
   size_reader(q, std::max(max_instances, 1), 4096);
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;

@@ -1,6 +1,7 @@
 // Shared plumbing of every run process: participant, peer watch, status/event writers, grants.
 #include "dds/service_node.h"
 
+#include <algorithm>
 #include <iostream>
 
 #include "EventPubSubTypes.h"
@@ -38,30 +39,18 @@ void set_security(ParticipantOptions& opts, const Scenario& sc, const std::strin
   opts.security_identity = security_identity_of(process_name);
 }
 
-std::string participant_name(const std::string& process_name, const std::string& run_id) {
-  return process_name + "@" + run_id;
-}
-
-std::string process_of_participant(const std::string& pname, const std::string& run_id) {
-  const std::string suffix = "@" + run_id;
-  if (pname.size() <= suffix.size() ||
-      pname.compare(pname.size() - suffix.size(), suffix.size(), suffix) != 0) {
-    return "";
-  }
-  return pname.substr(0, pname.size() - suffix.size());
-}
-
 ServiceNode::ServiceNode(const Scenario& sc, std::string process_name, constellation::ProcessRole role,
-                         std::string run_id, std::string scenario_digest)
+                         std::string run_id, std::string scenario_digest, int generation)
     : name_(std::move(process_name)),
       role_(role),
       run_id_(std::move(run_id)),
       scenario_digest_(std::move(scenario_digest)),
-      grants_(run_id_) {
+      grants_(run_id_),
+      owners_(sc.run.restart_on_failure) {
   ParticipantOptions opts;
   opts.domain_id = sc.run.domain_id;
   opts.transport = sc.run.transport;
-  opts.name = participant_name(name_, run_id_);
+  opts.name = participant_name(name_, run_id_, generation);
   set_security(opts, sc, name_);
   opts.expected_participants = static_cast<int>(sc.satellites.size()) + 8;
   fdds::StatusMask mask = fdds::StatusMask::none();
@@ -85,28 +74,33 @@ ServiceNode::~ServiceNode() {
 }
 
 void ServiceNode::on_participant_discovery(fdds::DomainParticipant*, ParticipantDiscoveryInfo&& info) {
-  const std::string proc = process_of_participant(info.info.m_participantName.to_string(), run_id_);
+  int generation = 0;
+  const std::string proc =
+      process_of_participant(info.info.m_participantName.to_string(), run_id_, &generation);
   if (proc.empty() || proc == name_) return;
   const auto& prefix = info.info.m_guid.guidPrefix;
   std::lock_guard<std::mutex> lock(peers_mutex_);
   if (info.status == ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) {
-    // The first participant under a name owns it for good (discovered again after a lease expired under
-    // load, it is still the owner); another one with the same name is an impostor.
-    const auto [owner, first] = owner_of_name_.emplace(proc, prefix);
-    if (!first && owner->second != prefix) {
-      std::cerr << name_ << ": ignoring a second participant named " << proc << "@" << run_id_
-                << " (an impostor or a stale process)" << std::endl;
-      foreign_.insert(prefix);
-      return;
+    switch (owners_.discovered(proc, generation, prefix)) {
+      case ParticipantOwners::Claim::kImpostor:
+        std::cerr << name_ << ": ignoring a second participant named " << proc << "@" << run_id_
+                  << " (an impostor or a stale process)" << std::endl;
+        return;
+      case ParticipantOwners::Claim::kRestart:
+        std::cerr << name_ << ": " << proc << " restarted (generation " << generation << ")" << std::endl;
+        break;
+      case ParticipantOwners::Claim::kOwner:
+        break;
     }
-    process_of_prefix_[prefix] = proc;
     foreign_.erase(prefix);
     present_.insert(proc);
+    lost_.erase(std::remove(lost_.begin(), lost_.end(), proc), lost_.end());  // back: no longer lost
     peers_changed_.notify_all();
   } else if (info.status == ParticipantDiscoveryInfo::REMOVED_PARTICIPANT ||
              info.status == ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) {
-    // Its samples still in flight keep their sender: the mapping stays.
-    if (!process_of_prefix_.count(prefix)) return;  // an impostor left: nothing of the run is lost
+    // Its samples still in flight keep their sender. An impostor or a restarted process's predecessor
+    // leaving loses nothing of the run.
+    if (owners_.removed(prefix).empty()) return;
     present_.erase(proc);
     lost_.push_back(proc);
     wake_.set_trigger_value(true);
@@ -117,15 +111,14 @@ std::string ServiceNode::sender_of(const fdds::SampleInfo& info) {
   const auto& prefix = info.sample_identity.writer_guid().guidPrefix;
   if (prefix == dds_->participant()->guid().guidPrefix) return name_;
   std::unique_lock<std::mutex> lock(peers_mutex_);
-  auto it = process_of_prefix_.find(prefix);
-  if (it != process_of_prefix_.end()) return it->second;
-  if (foreign_.count(prefix)) return "";
+  if (owners_.impostor(prefix) || foreign_.count(prefix)) return "";
+  if (std::string p = owners_.process_of(prefix); !p.empty()) return p;
   // A sample can in principle overtake the discovery callback of its participant (another thread): give the
   // callback a moment, once per unknown participant, before calling the sender foreign.
   peers_changed_.wait_for(lock, std::chrono::milliseconds(250),
-                          [&] { return process_of_prefix_.count(prefix) > 0; });
-  it = process_of_prefix_.find(prefix);
-  if (it != process_of_prefix_.end()) return it->second;
+                          [&] { return !owners_.process_of(prefix).empty() || owners_.impostor(prefix); });
+  if (owners_.impostor(prefix)) return "";
+  if (std::string p = owners_.process_of(prefix); !p.empty()) return p;
   foreign_.insert(prefix);
   return "";
 }
@@ -143,6 +136,11 @@ void ServiceNode::reject_sample(const std::string& topic, const std::string& rea
 std::vector<std::string> ServiceNode::lost_peers() {
   std::lock_guard<std::mutex> lock(peers_mutex_);
   return lost_;
+}
+
+bool ServiceNode::restarted(const std::string& process_name) {
+  std::lock_guard<std::mutex> lock(peers_mutex_);
+  return owners_.restarted(process_name);
 }
 
 std::set<std::string> ServiceNode::present_peers() {

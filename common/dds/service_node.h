@@ -21,6 +21,7 @@
 #include "ProcessStatus.h"
 #include "RunControl.h"
 #include "dds/grant_tracker.h"
+#include "dds/participant_owners.h"
 #include "dds/run_participant.h"
 #include "scenario/scenario.h"
 
@@ -34,8 +35,10 @@ void set_security(ParticipantOptions& opts, const Scenario& sc, const std::strin
 
 class ServiceNode : public fdds::DomainParticipantListener {
  public:
+  // generation: 0, or N for the N-th restart of a satellite (its participant name says so,
+  // participant_owners.h).
   ServiceNode(const Scenario& sc, std::string process_name, constellation::ProcessRole role,
-              std::string run_id, std::string scenario_digest);
+              std::string run_id, std::string scenario_digest, int generation = 0);
   ~ServiceNode() override;
 
   RunParticipant& dds() { return *dds_; }
@@ -48,8 +51,12 @@ class ServiceNode : public fdds::DomainParticipantListener {
   void trigger_wake() { wake_.set_trigger_value(true); }
   void clear_wake() { wake_.set_trigger_value(false); }
 
-  // Peers (process names of this run) whose participant disappeared (lease expired or left).
+  // Peers (process names of this run) whose participant disappeared (lease expired or left) and has not
+  // come back.
   std::vector<std::string> lost_peers();
+  // With restart_on_failure: whether a satellite process is a restarted one (a new participant took its
+  // name over once the previous had gone); its repeated samples of steps already used are expected.
+  bool restarted(const std::string& process_name);
   std::set<std::string> present_peers();
 
   // Which process of this run wrote a sample: the process whose participant ("<process>@<run_id>") was
@@ -91,18 +98,13 @@ class ServiceNode : public fdds::DomainParticipantListener {
   std::mutex peers_mutex_;
   std::set<std::string> present_;
   std::vector<std::string> lost_;
-  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> process_of_prefix_;  // owners only
-  std::map<std::string, eprosima::fastrtps::rtps::GuidPrefix_t> owner_of_name_;      // first claim wins
   std::set<eprosima::fastrtps::rtps::GuidPrefix_t> foreign_;  // senders found to be outside the run
+  ParticipantOwners owners_;                                  // which participant speaks for which process
   std::condition_variable peers_changed_;
   std::atomic<std::uint64_t> rejected_{0};
 };
 
 // Blocks on a WaitSet until one of its conditions triggers or the timeout passes.
 void wait_on(fdds::WaitSet& ws, std::chrono::milliseconds timeout);
-
-// Participant name of a process of a run, and its inverse (empty when it belongs to another run).
-std::string participant_name(const std::string& process_name, const std::string& run_id);
-std::string process_of_participant(const std::string& participant_name, const std::string& run_id);
 
 }  // namespace cs::dds

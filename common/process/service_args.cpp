@@ -15,6 +15,7 @@ std::string scenario_fingerprint(const std::string& path, const ScenarioOverride
   text << "\n#overrides";
   if (o.duration_s) text << " duration=" << *o.duration_s;
   if (o.debug_publish_jitter_us) text << " jitter=" << *o.debug_publish_jitter_us;
+  if (o.restart_on_failure) text << " restart=" << *o.restart_on_failure;
   return sha256_hex(text.str());
 }
 

@@ -35,6 +35,9 @@ inline void add_service_args(CLI::App& app, ServiceArgs& a) {
                "lan, discovery-server: no shared memory, every byte goes over UDP");
   app.add_option("--security-dir", a.overrides.security_dir,
                  "DDS Security: the run's PKI folder (made by `constellation run --secure`)");
+  app.add_option("--restart-on-failure", a.overrides.restart_on_failure,
+                 "true: a dead satellite is restarted from its checkpoint (satellites journal their steps, "
+                 "peers wait for it)");
   app.add_option("--debug-publish-jitter-us", a.overrides.debug_publish_jitter_us,
                  "debug: random delay up to this many microseconds before each state publication");
 }

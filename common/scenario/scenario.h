@@ -235,6 +235,14 @@ struct RunOptions {
   std::string security_dir;  // the run's PKI folder, made by the launcher (--security-dir; never in a file)
   double realtime_factor = 0;   // 0: batch (as fast as possible); X: X times real time
   int grant_window_steps = 10;  // window of steps per grant in paced mode
+  // Issue 7: the launcher restarts a satellite that died (signal or non-zero exit) from its checkpoint
+  // journal (docs/deployment.md "Restart on failure"); every satellite then journals its step inputs and
+  // marks a checkpoint every checkpoint_every_steps steps (at most kMaxCheckpointSteps: the steps after the
+  // last checkpoint are read again from the partners' DDS histories, which are that deep).
+  bool restart_on_failure = false;
+  int checkpoint_every_steps = 50;
+  static constexpr int kMaxCheckpointSteps = 500;
+  int max_restarts_per_satellite = 3;
   // Debug: random delay (0..max µs, seeded) before every state publication, to prove determinism.
   int debug_publish_jitter_us = 0;
   std::uint64_t seed = 1;

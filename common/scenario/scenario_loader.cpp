@@ -342,7 +342,8 @@ class Loader {
 
   void read_run(const Value& v) {
     const Map m = v.map({"domain_id", "transport", "interface", "discovery_server", "shared_memory",
-                         "realtime", "grant_window_steps", "seed", "debug_publish_jitter_us"});
+                         "realtime", "grant_window_steps", "seed", "debug_publish_jitter_us",
+                         "restart_on_failure", "checkpoint_every_steps", "max_restarts_per_satellite"});
     RunOptions& r = sc_.run;
     if (const auto x = m.get("domain_id")) r.domain_id = static_cast<int>(x->integer(0, 232));
     if (const auto x = m.get("transport"))
@@ -363,6 +364,13 @@ class Loader {
       r.grant_window_steps = static_cast<int>(x->integer(1, std::numeric_limits<int>::max()));
     }
     if (const auto x = m.get("seed")) r.seed = x->unsigned_integer();
+    if (const auto x = m.get("restart_on_failure")) r.restart_on_failure = x->boolean();
+    if (const auto x = m.get("checkpoint_every_steps")) {
+      r.checkpoint_every_steps = static_cast<int>(x->integer(1, RunOptions::kMaxCheckpointSteps));
+    }
+    if (const auto x = m.get("max_restarts_per_satellite")) {
+      r.max_restarts_per_satellite = static_cast<int>(x->integer(1, 100));
+    }
     if (const auto x = m.get("debug_publish_jitter_us")) {
       r.debug_publish_jitter_us = static_cast<int>(x->integer(0, 100000));
     }
@@ -1082,6 +1090,7 @@ void apply_overrides(Scenario& sc, const ScenarioOverrides& o) {
         "transport lan needs an interface (--interface NAME or run.interface in the scenario)");
   }
   if (o.security) sc.run.security = *o.security;
+  if (o.restart_on_failure) sc.run.restart_on_failure = *o.restart_on_failure;
   if (o.security_dir) {
     sc.run.security = true;
     sc.run.security_dir = *o.security_dir;

@@ -35,6 +35,7 @@ struct ScenarioOverrides {
   std::optional<std::string> discovery_server;  // run.transport.discovery_server
   std::optional<bool> shared_memory;            // run.transport.shared_memory
   std::optional<bool> security;                 // DDS Security on (--secure)
+  std::optional<bool> restart_on_failure;       // --restart-on-failure
   std::optional<std::string> security_dir;      // the run's PKI folder (--security-dir)
 };
 

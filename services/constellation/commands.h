@@ -21,8 +21,9 @@ struct RunCommandOptions {
   std::optional<std::string> discovery_server;
   bool no_shared_memory = false;
   bool secure = false;
-  std::string hosts_file;       // --hosts: where the processes go (docs/deployment.md)
-  bool print_commands = false;  // with --hosts: print each host's commands instead of starting them
+  bool restart_on_failure = false;  // restart a dead satellite from its checkpoint journal
+  std::string hosts_file;           // --hosts: where the processes go (docs/deployment.md)
+  bool print_commands = false;      // with --hosts: print each host's commands instead of starting them
   std::optional<int> debug_jitter_us;
   bool quiet = false;
   bool plot = false;  // write the report (PNG + index.html) of the recording into <out>/report

@@ -194,6 +194,7 @@ class Launcher {
     if (!sc_.run.transport.shared_memory) a.push_back("--no-shared-memory");
     if (!security_dir_.empty()) a.insert(a.end(), {"--security-dir", security_dir_});
     if (o_.duration_s) a.insert(a.end(), {"--duration", std::to_string(*o_.duration_s)});
+    if (o_.restart_on_failure) a.insert(a.end(), {"--restart-on-failure", "true"});
     if (o_.debug_jitter_us)
       a.insert(a.end(), {"--debug-publish-jitter-us", std::to_string(*o_.debug_jitter_us)});
     return a;
@@ -258,6 +259,11 @@ class Launcher {
       const std::string name = dds::satellite_process_name(s.id);
       auto a = common_args(bin + "/satellite", name);
       a.insert(a.end(), {"--id", s.id});
+      if (sc_.run.restart_on_failure) {
+        fs::create_directories(checkpoint_dir());
+        a.insert(a.end(), {"--checkpoint-dir", checkpoint_dir()});
+      }
+      satellite_args_[name] = a;
       spawn(name, a);
     };
     if (sc_.recording.enabled) {
@@ -525,6 +531,7 @@ class Launcher {
       }
       record_exits();
       drain_status();
+      if (!restart_dead_satellites()) return report_failure();
       for (const auto& c : children_) {
         if (c.running) continue;
         if (c.signaled || c.exit_code != 0 || c.infrastructure) return report_failure();
@@ -546,7 +553,54 @@ class Launcher {
       return 1;
     }
     stop_all();  // the infrastructure (discovery server) goes last
+    clean_shared_memory(restarted_);
+    if (!restarts_.empty()) add_to_summary("restarts", restarts_);
     return summarize();
+  }
+
+  std::string checkpoint_dir() const { return out_dir_ + "/checkpoints"; }
+
+  // --restart-on-failure: a satellite that died (killed or failed) is started again as the next generation
+  // of itself, which resumes from its checkpoint journal; false once one has died more often than allowed.
+  bool restart_dead_satellites() {
+    if (!sc_.run.restart_on_failure || plan_) return true;
+    for (std::size_t i = 0; i < children_.size(); ++i) {
+      const ChildProcess dead = children_[i];
+      if (dead.running || !(dead.signaled || dead.exit_code != 0) || !satellite_args_.count(dead.name))
+        continue;
+      int& n = restarts_of_[dead.name];
+      if (n >= sc_.run.max_restarts_per_satellite) {
+        std::cerr << "constellation: " << dead.name << " died again after " << n
+                  << " restarts (run.max_restarts_per_satellite); giving up" << std::endl;
+        return false;
+      }
+      ++n;
+      const auto step = sat_step_.count(dead.name) ? sat_step_.at(dead.name) : 0;
+      end_progress_line();
+      std::cerr << "constellation: process " << dead.name << " (pid " << dead.pid << ") "
+                << dead.describe_exit() << " near step " << step
+                << "; restarting it from its checkpoint (restart " << n << " of "
+                << sc_.run.max_restarts_per_satellite << ")" << std::endl;
+      auto args = satellite_args_.at(dead.name);
+      args.insert(args.end(), {"--generation", std::to_string(n)});
+      children_.erase(children_.begin() + static_cast<std::ptrdiff_t>(i));
+      exit_order_.erase(std::remove(exit_order_.begin(), exit_order_.end(), dead.name), exit_order_.end());
+      restarted_.push_back(dead);
+      try {
+        children_.push_back(spawn_child(dead.name, args, log_path_of(dead.name + "~" + std::to_string(n))));
+        reaper_.child_started();
+      } catch (const std::exception& e) {
+        std::cerr << "constellation: could not restart " << dead.name << ": " << e.what() << std::endl;
+        return false;
+      }
+      restarts_.push_back({{"process", dead.name},
+                           {"how", dead.describe_exit()},
+                           {"near_step", step},
+                           {"generation", n},
+                           {"wall_s", std::chrono::duration<double>(Clock::now() - launched_).count()}});
+      --i;
+    }
+    return true;
   }
 
   // summary.json says which process failed first and how (written here when the supervisor wrote none).
@@ -644,6 +698,11 @@ class Launcher {
   fdds::WaitSet waitset_;
   std::vector<ChildProcess> children_;
   std::vector<std::string> exit_order_;
+  std::map<std::string, std::vector<std::string>> satellite_args_;  // to start one again
+  std::map<std::string, int> restarts_of_;
+  std::vector<ChildProcess> restarted_;  // the satellites that died and were restarted
+  nlohmann::json restarts_ = nlohmann::json::array();
+  Clock::time_point launched_ = Clock::now();
   std::map<std::string, std::uint64_t> sat_step_;
   double last_wall_ = 0;
   Clock::time_point last_progress_{};
@@ -672,6 +731,9 @@ void add_run_command(CLI::App& app, RunCommandOptions& o) {
                   "discovery-server: auto (the launcher starts fast-discovery-server) or IPV4:PORT");
   cmd->add_flag("--no-shared-memory", o.no_shared_memory,
                 "lan, discovery-server: UDP only, no shared memory");
+  cmd->add_flag("--restart-on-failure", o.restart_on_failure,
+                "restart a satellite that dies from its last checkpoint (journal every "
+                "run.checkpoint_every_steps steps); the run ends with the digest of an uninterrupted one");
   cmd->add_flag("--secure", o.secure,
                 "DDS Security: a run-local CA, identities and signed permissions; authenticated, access-"
                 "controlled and encrypted (docs/deployment.md)");
@@ -699,6 +761,7 @@ int run_command(const RunCommandOptions& o) {
   ov.discovery_server = o.discovery_server;
   if (o.no_shared_memory) ov.shared_memory = false;
   if (o.secure) ov.security = true;
+  if (o.restart_on_failure) ov.restart_on_failure = true;
   Scenario sc;
   std::optional<HostPlan> plan;
   try {

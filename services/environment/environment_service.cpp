@@ -83,8 +83,12 @@ class EnvironmentService : public fdds::DataReaderListener {
       }
       // Each satellite's own states, each step once and in order, finite: anything else would change what
       // the satellite is sent (a duplicate or a forged state answered) or crash the models (NaN position).
-      std::string why = dds::wrong_sender(node_.sender_of(info), dds::satellite_process_name(sat));
+      const std::string from = node_.sender_of(info);
+      std::string why = dds::wrong_sender(from, dds::satellite_process_name(sat));
       if (why.empty()) why = dds::non_finite_field(st);
+      // A restarted satellite sends its states since its checkpoint again: answered already (its reader has
+      // the samples from this writer's history).
+      if (why.empty() && st.step() < steps_[sat].next() && node_.restarted(from)) continue;
       if (why.empty()) why = steps_[sat].accept(st.step());  // advances only for a sample that is used
       if (!why.empty()) {
         node_.reject_sample(dds::kSatelliteStateTopic, sat + ": " + why, st.step(), st.t_s());

@@ -95,7 +95,8 @@ class RecorderService {
     std::set<std::string> run_processes = expected_;
     run_processes.insert("recorder");
     tap_ = std::make_unique<RunTap>(
-        po, o.run_id, run_processes, [this](const TappedTopic& t) { return sink_->add_topic(t); },
+        po, o.run_id, run_processes, sc.run.restart_on_failure,
+        [this](const TappedTopic& t) { return sink_->add_topic(t); },
         [this](int ch, const std::vector<std::uint8_t>& b, bool from_run) {
           if (sink_->add_sample(ch, b, from_run))
             node_.trigger_wake();  // confirm progress at once (back-pressure)
@@ -240,6 +241,7 @@ class RecorderService {
           std::to_string(n);  // keep-last state: only the latest matters
     }
     end["samples_from_outside_the_run"] = std::to_string(sink_->foreign_samples());
+    end["samples_repeated_after_restarts"] = std::to_string(sink_->repeated_samples());
     sink_->add_metadata("run_end", end);
     sink_->close();
     const std::uint64_t held = sink_->held_state_step();

@@ -78,6 +78,10 @@ void RecordingSink::track(const Channel& c, const std::string& instance, std::ui
     stream_stride_[c.topic + " [" + instance + "]"] = stride;
   }
   const std::int64_t expected = *last < 0 ? 0 : *last + stride;
+  if (*last >= 0 && static_cast<std::int64_t>(step) <= *last) {
+    ++repeated_samples_;  // a restarted satellite sends the steps since its checkpoint again
+    return;
+  }
   if (static_cast<std::int64_t>(step) != expected && error_.empty()) {
     error_ = "recording gap: " + c.topic + " [" + instance + "] went from step " + std::to_string(*last) +
              " to " + std::to_string(step);

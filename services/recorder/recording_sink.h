@@ -44,6 +44,8 @@ class RecordingSink {
   // from_run false (a writer outside the run, an impostor): written, but not part of the gap checks.
   bool add_sample(int channel, const std::vector<std::uint8_t>& bytes, bool from_run = true);
   std::uint64_t foreign_samples() const { return foreign_samples_; }
+  // Samples of steps already held (a restarted satellite's steps since its checkpoint): recorded, not gaps.
+  std::uint64_t repeated_samples() const { return repeated_samples_; }
   // Samples the middleware says are gone: an error on reproducible topics (a hole in the recording); on
   // keep-last state topics marked not reproducible (process status) only counted.
   void add_loss(int channel, int count);
@@ -89,6 +91,7 @@ class RecordingSink {
   std::map<std::string, std::int64_t> stream_stride_;     // strided streams (stride_steps) by stream key
   std::uint64_t latest_time_ns_ = 0;
   std::atomic<std::uint64_t> foreign_samples_{0};  // from writers outside the run
+  std::atomic<std::uint64_t> repeated_samples_{0};
   std::int64_t notified_step_ = -1;
   std::chrono::steady_clock::time_point chunk_started_;
   bool chunk_open_ = false;

@@ -93,14 +93,15 @@ class RunTap::TopicReader : public fdds::DataReaderListener {
 };
 
 RunTap::RunTap(const dds::ParticipantOptions& opts, const std::string& run_id,
-               std::set<std::string> run_processes, TopicCallback on_topic, SampleCallback on_sample,
-               LossCallback on_loss, fdds::GuardCondition* wake)
+               std::set<std::string> run_processes, bool restarts_allowed, TopicCallback on_topic,
+               SampleCallback on_sample, LossCallback on_loss, fdds::GuardCondition* wake)
     : run_id_(run_id),
       run_processes_(std::move(run_processes)),
       on_topic_(std::move(on_topic)),
       on_sample_(std::move(on_sample)),
       on_loss_(std::move(on_loss)),
-      wake_(wake) {
+      wake_(wake),
+      owners_(restarts_allowed) {
   dds_ = std::make_unique<dds::RunParticipant>(opts, run_id, this, fdds::StatusMask::none());
 }
 
@@ -116,26 +117,22 @@ bool RunTap::in_run(const std::vector<std::string>& partitions) const {
 
 void RunTap::on_participant_discovery(fdds::DomainParticipant*, ParticipantDiscoveryInfo&& info) {
   if (info.status != ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
-  const std::string proc = dds::process_of_participant(info.info.m_participantName.to_string(), run_id_);
+  int generation = 0;
+  const std::string proc =
+      dds::process_of_participant(info.info.m_participantName.to_string(), run_id_, &generation);
   std::lock_guard<std::mutex> lock(mutex_);
   const auto& prefix = info.info.m_guid.guidPrefix;
   if (!run_processes_.count(proc)) {
     foreign_.insert(prefix);
     return;
   }
-  // The first participant under a name owns it (also when discovered again); a second one is an impostor.
-  const auto [owner, first] = owner_of_name_.emplace(proc, prefix);
-  if (!first && owner->second != prefix) {
-    foreign_.insert(prefix);
-    return;
-  }
-  process_of_prefix_[prefix] = proc;
+  owners_.discovered(proc, generation, prefix);  // the same rule as every process of the run
 }
 
 // A writer not yet discovered counts as the run's: its participant's discovery can trail its first samples.
 bool RunTap::from_run(const eprosima::fastrtps::rtps::GuidPrefix_t& writer) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return foreign_.count(writer) == 0;
+  return foreign_.count(writer) == 0 && !owners_.impostor(writer);
 }
 
 void RunTap::on_publisher_discovery(fdds::DomainParticipant*, WriterDiscoveryInfo&& info) {
@@ -200,8 +197,7 @@ std::uint32_t RunTap::matched_writers_of(const std::string& process) const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::uint32_t n = 0;
   for (const auto& [prefix, writers] : matched_) {
-    auto it = process_of_prefix_.find(prefix);
-    if (it != process_of_prefix_.end() && it->second == process)
+    if (owners_.owns(prefix) && owners_.process_of(prefix) == process)
       n += static_cast<std::uint32_t>(writers.size());
   }
   return n;

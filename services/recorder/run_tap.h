@@ -17,6 +17,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 
+#include "dds/participant_owners.h"
 #include "dds/raw_payload_type.h"
 #include "dds/run_participant.h"
 
@@ -44,9 +45,11 @@ class RunTap : public fdds::DomainParticipantListener {
   // A reader was told samples are gone (a keep-last writer replaced them before they were acknowledged).
   using LossCallback = std::function<void(int channel, int count)>;
 
-  // run_processes: the process names of the run whose writers are trusted (the first participant of each).
+  // run_processes: the process names of the run whose writers are trusted (the first participant of each,
+  // or a restarted satellite's when restarts_allowed: dds/participant_owners.h).
   RunTap(const dds::ParticipantOptions& opts, const std::string& run_id, std::set<std::string> run_processes,
-         TopicCallback on_topic, SampleCallback on_sample, LossCallback on_loss, fdds::GuardCondition* wake);
+         bool restarts_allowed, TopicCallback on_topic, SampleCallback on_sample, LossCallback on_loss,
+         fdds::GuardCondition* wake);
   ~RunTap() override;
 
   // Creates the readers of topics discovered since the last call (not from the discovery callback: Fast DDS
@@ -76,8 +79,7 @@ class RunTap : public fdds::DomainParticipantListener {
   mutable std::mutex mutex_;
   std::map<std::string, TappedTopic> pending_;  // discovered, no reader yet
   std::set<std::string> known_topics_;          // pending or read
-  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> process_of_prefix_;  // first claim wins
-  std::map<std::string, eprosima::fastrtps::rtps::GuidPrefix_t> owner_of_name_;
+  dds::ParticipantOwners owners_;  // which participant speaks for which process (impostors, restarts)
   std::set<eprosima::fastrtps::rtps::GuidPrefix_t> foreign_;  // participants that are not the run's
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::set<eprosima::fastrtps::rtps::GUID_t>> matched_;
   std::vector<std::unique_ptr<TopicReader>> readers_;

@@ -2,11 +2,13 @@
 #include "formation_link.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "AttitudeCommandPubSubTypes.h"
 #include "FormationTelemetryPubSubTypes.h"
 #include "RelativeStatePubSubTypes.h"
 #include "SatelliteStatePubSubTypes.h"
+#include "dds/cdr_bytes.h"
 #include "dds/matched_count.h"
 #include "dds/message_conversions.h"
 #include "dds/qos_profiles.h"
@@ -100,9 +102,15 @@ void FormationLink::drain(fdds::DataReader* reader) {
     constellation::SatelliteState s;
     while (chief_state_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || s.sat_id().to_string() != chief_id_ || s.step() % period_steps_ != 0) continue;
-      std::string why = dds::wrong_sender(node_.sender_of(info), dds::satellite_process_name(chief_id_));
+      if (s.step() < resume_step_) continue;  // a restart: the journal holds these
+      const std::string from = node_.sender_of(info);
+      std::string why = dds::wrong_sender(from, dds::satellite_process_name(chief_id_));
       if (why.empty()) why = dds::non_finite_field(s);
-      if (why.empty() && chief_states_.count(s.step())) why = "a second chief state for this step";
+      if (why.empty() && chief_states_.count(s.step())) {
+        if (node_.restarted(from))
+          continue;  // the restarted chief sends its steps since its checkpoint again
+        why = "a second chief state for this step";
+      }
       if (rejected(dds::kSatelliteStateTopic, why, s.step(), s.t_s())) continue;
       chief_states_[s.step()] = StateVector{vec3(s.r_eci_m()), vec3(s.v_eci_m_s())};
     }
@@ -110,9 +118,14 @@ void FormationLink::drain(fdds::DataReader* reader) {
     constellation::AttitudeCommand c;
     while (command_reader_->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || c.target_sat_id().to_string() != self_id_) continue;
-      std::string why = dds::wrong_sender(node_.sender_of(info), dds::satellite_process_name(chief_id_));
+      if (c.step() < resume_step_) continue;
+      const std::string from = node_.sender_of(info);
+      std::string why = dds::wrong_sender(from, dds::satellite_process_name(chief_id_));
       if (why.empty()) why = dds::non_finite_field(c);
-      if (why.empty() && commands_.count(c.step())) why = "a second command for this step";
+      if (why.empty() && commands_.count(c.step())) {
+        if (node_.restarted(from)) continue;
+        why = "a second command for this step";
+      }
       if (rejected(dds::kAttitudeCommandTopic, why, c.step(), c.t_s())) continue;
       commands_[c.step()] = c;
     }
@@ -120,17 +133,47 @@ void FormationLink::drain(fdds::DataReader* reader) {
     constellation::RelativeState r;
     while (relative_reader_->take_next_sample(&r, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || r.chief_id().to_string() != self_id_) continue;
+      if (r.step() < resume_step_) continue;
       const std::string dep = r.deputy_id().to_string();
       std::string why;
       if (std::find(deputy_ids_.begin(), deputy_ids_.end(), dep) == deputy_ids_.end()) {
         why = "unknown deputy \"" + dep + "\"";
       }
-      if (why.empty()) why = dds::wrong_sender(node_.sender_of(info), dds::satellite_process_name(dep));
+      const std::string from = why.empty() ? node_.sender_of(info) : "";
+      if (why.empty()) why = dds::wrong_sender(from, dds::satellite_process_name(dep));
       if (why.empty()) why = dds::non_finite_field(r);
-      if (why.empty() && relatives_[r.step()].count(dep)) why = "a second relative state for this step";
+      if (why.empty() && relatives_[r.step()].count(dep)) {
+        if (node_.restarted(from)) continue;
+        why = "a second relative state for this step";
+      }
       if (rejected(dds::kRelativeStateTopic, why, r.step(), r.t_s())) continue;
       relatives_[r.step()][dep] = r;
     }
+  }
+}
+
+void FormationLink::replay_input(const JournalRecord& rec) {
+  switch (rec.kind) {
+    case JournalKind::kChiefState: {
+      StateVector s;
+      std::memcpy(s.r_m.data(), rec.payload.data(), 3 * sizeof(double));
+      std::memcpy(s.v_m_s.data(), rec.payload.data() + 3 * sizeof(double), 3 * sizeof(double));
+      chief_states_[rec.step] = s;
+      break;
+    }
+    case JournalKind::kAttitudeCommand:
+      commands_[rec.step] =
+          dds::from_cdr<constellation::AttitudeCommandPubSubType, constellation::AttitudeCommand>(
+              rec.payload);
+      break;
+    case JournalKind::kRelativeState: {
+      const auto r =
+          dds::from_cdr<constellation::RelativeStatePubSubType, constellation::RelativeState>(rec.payload);
+      relatives_[rec.step][r.deputy_id().to_string()] = r;
+      break;
+    }
+    default:
+      break;
   }
 }
 
@@ -147,6 +190,12 @@ bool FormationLink::deputy_step(std::uint64_t k, SatelliteModel& model,
     if (it == chief_states_.end()) return false;
     const StateVector chief = it->second;
     chief_states_.erase(chief_states_.begin(), std::next(it));
+    if (journal_ && !replaying_) {
+      std::vector<std::uint8_t> b(6 * sizeof(double));
+      std::memcpy(b.data(), chief.r_m.data(), 3 * sizeof(double));
+      std::memcpy(b.data() + 3 * sizeof(double), chief.v_m_s.data(), 3 * sizeof(double));
+      journal_->add(JournalKind::kChiefState, k, b);
+    }
     const RelativeState m = navigation_->measure(chief, model.state());
     const Vec3 a_lvlh =
         eci_to_lvlh(chief.r_m, chief.v_m_s) * model.aero_acceleration_eci(sample_k.density_kg_m3);
@@ -158,11 +207,14 @@ bool FormationLink::deputy_step(std::uint64_t k, SatelliteModel& model,
     msg.r_lvlh_m(dds::to_array(m.r_lvlh_m));
     msg.v_lvlh_m_s(dds::to_array(m.v_lvlh_m_s));
     msg.aero_accel_lvlh_m_s2(dds::to_array(a_lvlh));
-    relative_writer_->write(&msg);
+    if (!replaying_) relative_writer_->write(&msg);
     measured_step_ = k;
   }
   const auto it = commands_.find(k);
   if (it == commands_.end()) return false;
+  if (journal_ && !replaying_)
+    journal_->add(JournalKind::kAttitudeCommand, k,
+                  dds::to_cdr<constellation::AttitudeCommandPubSubType>(it->second));
   const auto& q = it->second.q_body_to_lvlh();
   model.command_attitude(model.t_s(), Quat(q[0], q[1], q[2], q[3]));
   commands_.erase(commands_.begin(), std::next(it));
@@ -177,6 +229,8 @@ bool FormationLink::chief_step(std::uint64_t k, SatelliteModel& model,
   std::vector<Vec3> deputy_aero;
   for (const std::string& id : deputy_ids_) {
     const constellation::RelativeState& r = it->second.at(id);
+    if (journal_ && !replaying_)
+      journal_->add(JournalKind::kRelativeState, k, dds::to_cdr<constellation::RelativeStatePubSubType>(r));
     measured.push_back(RelativeState{vec3(r.r_lvlh_m()), vec3(r.v_lvlh_m_s())});
     deputy_aero.push_back(vec3(r.aero_accel_lvlh_m_s2()));
   }
@@ -209,7 +263,7 @@ bool FormationLink::chief_step(std::uint64_t k, SatelliteModel& model,
     tm.theta_chief_rad(c.plates.theta_chief_rad);
     tm.phi_chief_rad(c.plates.phi_chief_rad);
     tm.saturated(c.plates.saturated);
-    telemetry_writer_->write(&tm);
+    if (!replaying_) telemetry_writer_->write(&tm);
   }
   for (const MemberAttitudeCommand& m : out.commands) {
     if (m.target_id == self_id_) {
@@ -225,7 +279,7 @@ bool FormationLink::chief_step(std::uint64_t k, SatelliteModel& model,
     msg.q_body_to_lvlh(dds::to_array(m.q_body_to_lvlh));
     msg.theta_rad(m.theta_rad);
     msg.phi_rad(m.phi_rad);
-    command_writer_->write(&msg);
+    if (!replaying_) command_writer_->write(&msg);
   }
   return true;
 }

@@ -23,6 +23,7 @@
 #include "formation/relative_navigation.h"
 #include "scenario/scenario.h"
 #include "sim/satellite_model.h"
+#include "step_journal.h"
 
 namespace cs {
 
@@ -50,6 +51,17 @@ class FormationLink {
   // then the measurement / commands of step k have been published and the satellite's command applied.
   bool step_ready(std::uint64_t k, SatelliteModel& model, const EnvironmentSampleData& sample_k);
 
+  // Restart on failure (step_journal.h): the inputs used are journaled; a restart puts the journaled ones
+  // back, ignores DDS samples of the steps before resume_step (their history) and, until end_replay(),
+  // integrates without publishing (the partners have had those samples).
+  void set_journal(StepJournal* journal) { journal_ = journal; }
+  void replay_input(const JournalRecord& rec);
+  void start_replay(std::uint64_t resume_step) {
+    resume_step_ = resume_step;
+    replaying_ = resume_step > 0;
+  }
+  void end_replay() { replaying_ = false; }
+
  private:
   bool deputy_step(std::uint64_t k, SatelliteModel& model, const EnvironmentSampleData& sample_k);
   bool chief_step(std::uint64_t k, SatelliteModel& model, const EnvironmentSampleData& sample_k);
@@ -72,6 +84,9 @@ class FormationLink {
   std::map<std::uint64_t, constellation::AttitudeCommand> commands_;  // deputy
   std::uint64_t measured_step_ = UINT64_MAX;                          // deputy: last step measured
   std::map<std::uint64_t, std::map<std::string, constellation::RelativeState>> relatives_;  // chief
+  StepJournal* journal_ = nullptr;
+  std::uint64_t resume_step_ = 0;
+  bool replaying_ = false;
 };
 
 }  // namespace cs

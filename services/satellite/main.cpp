@@ -11,9 +11,15 @@ int main(int argc, char** argv) {
   cs::block_shutdown_signals();
   CLI::App app{"satellite: integrates one spacecraft of a scenario in lock-step with the run over DDS"};
   cs::ServiceArgs args;
-  std::string sat_id;
+  std::string sat_id, checkpoint_dir;
+  int generation = 0;
   cs::add_service_args(app, args);
   app.add_option("--id", sat_id, "id of the satellite in the scenario")->required();
+  app.add_option("--checkpoint-dir", checkpoint_dir,
+                 "restart on failure: folder of the checkpoint journals (<id>.journal)");
+  app.add_option("--generation", generation,
+                 "restart on failure: the N-th restart of this satellite, resumed from its journal")
+      ->check(CLI::Range(0, 999));
   CLI11_PARSE(app, argc, argv);
   cs::resolve_transport(args);
   try {
@@ -23,7 +29,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     cs::SatelliteServiceOptions o{sat_id, args.run_id,
-                                  cs::scenario_fingerprint(args.scenario_path, args.overrides)};
+                                  cs::scenario_fingerprint(args.scenario_path, args.overrides),
+                                  checkpoint_dir, generation};
     return cs::run_satellite_service(sc, o);
   } catch (const std::exception& e) {
     std::cerr << "satellite " << sat_id << ": " << e.what() << std::endl;

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "EnvironmentModelPubSubTypes.h"
 #include "EnvironmentSamplePubSubTypes.h"
 #include "SatelliteStatePubSubTypes.h"
+#include "dds/cdr_bytes.h"
 #include "dds/message_conversions.h"
 #include "dds/qos_profiles.h"
 #include "dds/sample_checks.h"
@@ -27,6 +29,7 @@
 #include "process/shutdown_signal.h"
 #include "scenario/scenario_loader.h"
 #include "sim/satellite_model.h"
+#include "step_journal.h"
 
 namespace cs {
 namespace {
@@ -59,7 +62,7 @@ class SatelliteService : public fdds::DataReaderListener {
       : sc_(sc),
         spec_(*sc.find(o.sat_id)),
         node_(sc, dds::satellite_process_name(o.sat_id), constellation::ROLE_SATELLITE, o.run_id,
-              o.scenario_digest),
+              o.scenario_digest, o.generation),
         jitter_(sc.run.debug_publish_jitter_us,
                 sc.run.seed ^ std::hash<std::string>{}(o.sat_id) ^
                     static_cast<std::uint64_t>(Clock::now().time_since_epoch().count())) {
@@ -74,6 +77,7 @@ class SatelliteService : public fdds::DataReaderListener {
         d.reader(d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
                  dds::stream_reader_qos(1), dds::satellite_partition(o.run_id, o.sat_id), this);
     formation_ = std::make_unique<FormationLink>(sc, spec_, node_, this);
+    if (sc.run.restart_on_failure && !o.checkpoint_dir.empty()) open_journal(o);
     model_reader_ = d.reader(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
                              dds::latched_reader_qos(false, 1));
     waitset_.attach_condition(node_.wake());
@@ -98,6 +102,35 @@ class SatelliteService : public fdds::DataReaderListener {
   }
 
   void wake() { node_.trigger_wake(); }
+
+  // Restart on failure: the journal of this satellite; resuming, the inputs up to its last checkpoint
+  // mark go back where the live ones go, and the steps before the mark are integrated again (replaying_).
+  void open_journal(const SatelliteServiceOptions& o) {
+    const std::string path = o.checkpoint_dir + "/" + spec_.id + ".journal";
+    long offset = -1;
+    if (o.generation > 0) {
+      JournalReplay r = read_journal(path, o.run_id, spec_.id);
+      std::lock_guard<std::mutex> lock(step_mutex_);
+      for (const JournalRecord& rec : r.inputs) {
+        if (rec.kind == JournalKind::kEnvironmentSample) {
+          samples_[rec.step] =
+              dds::from_cdr<constellation::EnvironmentSamplePubSubType, constellation::EnvironmentSample>(
+                  rec.payload);
+        } else {
+          formation_->replay_input(rec);
+        }
+      }
+      resume_step_ = r.checkpoint_step;
+      resume_state_ = r.checkpoint_state;
+      offset = r.checkpoint_offset;
+      replaying_ = resume_step_ > 0;
+      formation_->start_replay(resume_step_);
+      std::cout << node_.name() << ": restart " << o.generation << ": resuming from the checkpoint at step "
+                << resume_step_ << " (" << r.inputs.size() << " journaled inputs)" << std::endl;
+    }
+    journal_ = std::make_unique<StepJournal>(path, o.run_id, spec_.id, offset);
+    formation_->set_journal(journal_.get());
+  }
 
   // Samples are consumed in the reader's listener, and the step they complete is integrated right there: no
   // hand-off to another thread on the hot path. The main thread only handles grants, peers and signals.
@@ -136,6 +169,11 @@ class SatelliteService : public fdds::DataReaderListener {
       return false;
     }
     std::lock_guard<std::mutex> lock(step_mutex_);
+    if (!diverged_.empty()) {
+      stop_ = diverged_;
+      exit_code_ = 5;
+      return false;
+    }
     if (!node_.drain_run_control()) {
       stop_ = "run control: " + node_.grants().error();
       exit_code_ = 4;
@@ -167,6 +205,7 @@ class SatelliteService : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (sample_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (s.step() < resume_step_) continue;  // a restart: the journal holds the steps before its mark
       // The environment's sample for this satellite, once per step not yet integrated, finite: a forged or
       // repeated one would change the physics, a NaN would poison the state.
       std::string why = dds::wrong_sender(node_.sender_of(info), "environment");
@@ -265,6 +304,10 @@ class SatelliteService : public fdds::DataReaderListener {
     state_msg_.mass_kg(spec_.mass_kg);
     digest_.add(k_, state_msg_.t_s(), state_msg_.r_eci_m().data(), state_msg_.v_eci_m_s().data(),
                 state_msg_.q_body_to_eci().data(), state_msg_.omega_body_rad_s().data());
+    if (replaying_) {
+      if (telemetry_writer_) note_mode(*model_->telemetry());
+      return;  // integrated again after a restart: the partners have had these states
+    }
     jitter_.inject();
     state_writer_->write(&state_msg_);
     if (telemetry_writer_) publish_telemetry();
@@ -293,8 +336,14 @@ class SatelliteService : public fdds::DataReaderListener {
     m.active_wheels(wheels(tm.active_wheels));
     m.detected_wheels(wheels(tm.detected_wheels));
     m.unloading(tm.unloading);
+    note_mode(tm);
+    telemetry_writer_->write(&m);
+  }
+
+  // A change of ADCS mode or of the wheels found failed is an event (not while replaying after a restart).
+  void note_mode(const AttitudeTelemetry& tm) {
     if (tm.mode != last_mode_ || tm.detected_wheels != last_detected_) {
-      if (k_ > 0) {
+      if (k_ > 0 && !replaying_) {
         std::string msg = "ADCS mode " + tm.mode + ", wheels in use:";
         for (int w : tm.active_wheels) msg += " " + std::to_string(w);
         if (!tm.detected_wheels.empty()) {
@@ -306,7 +355,6 @@ class SatelliteService : public fdds::DataReaderListener {
       last_mode_ = tm.mode;
       last_detected_ = tm.detected_wheels;
     }
-    telemetry_writer_->write(&m);
   }
 
   static WheelFailureMode failure_mode(constellation::FailureMode m) {
@@ -332,6 +380,7 @@ class SatelliteService : public fdds::DataReaderListener {
       const std::string what = "wheel " + std::to_string(f.wheel()) + " " + to_string(mode) +
                                (f.request_id() ? " (request " + std::to_string(f.request_id()) + ")" : "");
       const std::string err = model_->apply_failure(f.wheel(), mode, f.magnitude());
+      if (replaying_) continue;  // reported by the predecessor
       if (err.empty()) {
         node_.publish_event(constellation::SEVERITY_WARNING, "failure_applied",
                             what + " at step " + std::to_string(k_), k_, model_->t_s());
@@ -363,19 +412,28 @@ class SatelliteService : public fdds::DataReaderListener {
   // Integrates every step for which the sample and a grant are held (called with step_mutex_ held).
   void advance_while_possible() {
     const std::uint64_t K = sc_.steps();
-    while (k_ < K) {
+    while (k_ < K && diverged_.empty()) {
       auto it = samples_.find(k_);
       if (it == samples_.end() || !node_.grants().granted(k_)) break;
       const EnvironmentSampleData sample = dds::from_msg(it->second);
       // A formation member's controller step also needs the relative states / its attitude command of k.
       if (!formation_->step_ready(k_, *model_, sample)) break;
+      if (journal_ && !replaying_) {
+        journal_->add(JournalKind::kEnvironmentSample, k_,
+                      dds::to_cdr<constellation::EnvironmentSamplePubSubType>(it->second));
+      }
       samples_.erase(it);
       const double t_next = static_cast<double>(k_ + 1) * sc_.step_s;
       apply_failures_of_step();
       model_->advance(sample, t_next);
       ++k_;
       publish_state();
-      if (Clock::now() - last_progress_ > std::chrono::milliseconds(200)) {
+      if (replaying_) {
+        if (k_ == resume_step_) end_replay();  // the journal already holds this mark
+      } else if (journal_ && k_ % static_cast<std::uint64_t>(sc_.run.checkpoint_every_steps) == 0) {
+        journal_->checkpoint(k_, checkpoint_state());
+      }
+      if (!replaying_ && Clock::now() - last_progress_ > std::chrono::milliseconds(200)) {
         publish_progress(constellation::PROC_RUNNING, false);
       }
     }
@@ -385,6 +443,42 @@ class SatelliteService : public fdds::DataReaderListener {
     }
   }
 
+  // The state a checkpoint mark holds: what was published for step k_.
+  std::vector<double> checkpoint_state() const {
+    std::vector<double> x{state_msg_.t_s()};
+    for (double v : state_msg_.r_eci_m()) x.push_back(v);
+    for (double v : state_msg_.v_eci_m_s()) x.push_back(v);
+    for (double v : state_msg_.q_body_to_eci()) x.push_back(v);
+    for (double v : state_msg_.omega_body_rad_s()) x.push_back(v);
+    return x;
+  }
+
+  // The checkpoint's step is reached again: the state must be the mark's, bit for bit; then live.
+  void end_replay() {
+    const std::vector<double> x = checkpoint_state();
+    replaying_ = false;
+    if (x.size() != resume_state_.size() ||
+        std::memcmp(x.data(), resume_state_.data(), x.size() * sizeof(double)) != 0) {
+      // Never expected (the models are deterministic): stop rather than carry on with another history.
+      diverged_ = "the restart diverged: the state integrated again differs from the checkpoint's at step " +
+                  std::to_string(k_);
+      node_.trigger_wake();
+      return;
+    }
+    formation_->end_replay();
+    const double took = std::chrono::duration<double>(Clock::now() - start_).count();
+    std::cout << node_.name() << ": replayed " << k_ << " steps in " << took << " s; live from step " << k_
+              << std::endl;
+    node_.publish_event(constellation::SEVERITY_WARNING, "restarted",
+                        "restarted from the checkpoint at step " + std::to_string(k_) + " (" +
+                            std::to_string(k_) + " steps integrated again in " + std::to_string(took) + " s)",
+                        k_, model_->t_s());
+    // State k_ again (already in the digest): the partners take it as a repeat, or as new if it never left.
+    state_writer_->write(&state_msg_);
+    if (telemetry_writer_) publish_telemetry();
+    publish_progress(constellation::PROC_RUNNING, false);
+  }
+
   int step_loop() {
     {
       std::lock_guard<std::mutex> lock(step_mutex_);
@@ -392,7 +486,7 @@ class SatelliteService : public fdds::DataReaderListener {
       last_progress_ = start_;
       k_ = 0;
       publish_state();
-      publish_progress(constellation::PROC_RUNNING, false);
+      if (!replaying_) publish_progress(constellation::PROC_RUNNING, false);
       stepping_ = true;
       advance_while_possible();
     }
@@ -447,6 +541,11 @@ class SatelliteService : public fdds::DataReaderListener {
   StateDigest digest_;
   Digest32 final_digest_{};
   std::uint64_t k_ = 0;
+  std::unique_ptr<StepJournal> journal_;  // restart_on_failure
+  std::uint64_t resume_step_ = 0;         // a restart: its checkpoint's step; steps before it are replayed
+  std::vector<double> resume_state_;
+  bool replaying_ = false;
+  std::string diverged_;
   std::mutex step_mutex_;  // guards the step state: samples_, grants, model_, k_, digest_
   bool stepping_ = false;
   bool finished_ = false;

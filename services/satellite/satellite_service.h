@@ -12,6 +12,10 @@ struct SatelliteServiceOptions {
   std::string sat_id;
   std::string run_id;
   std::string scenario_digest;
+  // run.restart_on_failure: the folder of the checkpoint journals (<sat>.journal, step_journal.h) ...
+  std::string checkpoint_dir;
+  // ... and, for a restart, which one (1, 2, ...): the satellite resumes from its journal's last mark.
+  int generation = 0;
 };
 
 // Returns the process exit code (0: the run finished; non-zero: why it did not).

@@ -178,18 +178,41 @@ class SupervisorService {
     }
     drain_status();
     requests_.drain();
+    std::set<std::string> down;  // satellites failed or lost, which a restart may bring back
     for (const auto& [name, st] : status_) {
       if (st.phase() == constellation::PROC_FAILED) {
         stop_ = name + " failed: " + st.detail().to_string();
-        return false;
+        if (!restartable(name)) return false;
+        down.insert(name);
       }
     }
     for (const auto& p : node_.lost_peers()) {
       if (expected_.count(p) && !finished(p)) {
         stop_ = p + " lost: its participant disappeared (process dead or unreachable)";
+        if (!restartable(p)) return false;
+        down.insert(p);
+      }
+    }
+    return restart_grace_holds(down);
+  }
+
+  // With restart_on_failure a satellite that died is restarted by the launcher: the run waits for it (the
+  // others are held by the lock-step anyway), for kRestartGrace at most.
+  bool restartable(const std::string& name) const {
+    return sc_.run.restart_on_failure && name.rfind(dds::satellite_process_name(""), 0) == 0;
+  }
+  bool restart_grace_holds(const std::set<std::string>& down) {
+    static constexpr auto kRestartGrace = std::chrono::seconds(60);
+    for (auto it = down_since_.begin(); it != down_since_.end();)
+      it = down.count(it->first) ? std::next(it) : down_since_.erase(it);
+    for (const auto& name : down) {
+      const auto since = down_since_.emplace(name, Clock::now()).first->second;
+      if (Clock::now() - since > kRestartGrace) {
+        stop_ += " (and not restarted within 60 s)";
         return false;
       }
     }
+    stop_.clear();
     return true;
   }
 
@@ -355,6 +378,7 @@ class SupervisorService {
   Clock::time_point launched_, started_;
   RunOutcome outcome_;
   std::string stop_, mismatch_;
+  std::map<std::string, Clock::time_point> down_since_;  // restart_on_failure: satellites awaited back
 };
 
 }  // namespace
