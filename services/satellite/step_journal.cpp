@@ -14,6 +14,19 @@ std::string header_of(const std::string& run_id, const std::string& sat_id) {
   return "constellation step journal v1 run " + run_id + " satellite " + sat_id + "\n";
 }
 
+// FNV-1a over a record's kind, step and payload: a record torn by a kill, or completed by unrelated bytes,
+// does not pass.
+std::uint32_t record_check(std::uint8_t kind, std::uint64_t step, const std::uint8_t* p, std::size_t n) {
+  std::uint32_t h = 2166136261u;
+  auto mix = [&h](const std::uint8_t* b, std::size_t m) {
+    for (std::size_t i = 0; i < m; ++i) h = (h ^ b[i]) * 16777619u;
+  };
+  mix(&kind, 1);
+  mix(reinterpret_cast<const std::uint8_t*>(&step), sizeof step);
+  mix(p, n);
+  return h;
+}
+
 }  // namespace
 
 JournalReplay read_journal(const std::string& path, const std::string& run_id, const std::string& sat_id) {
@@ -38,8 +51,10 @@ JournalReplay read_journal(const std::string& path, const std::string& run_id, c
     in.read(reinterpret_cast<char*>(&n), sizeof n);
     if (!in || n > (1u << 20)) break;  // end, or a torn record
     JournalRecord r{static_cast<JournalKind>(kind), step, std::vector<std::uint8_t>(n)};
+    std::uint32_t check = 0;
     in.read(reinterpret_cast<char*>(r.payload.data()), n);
-    if (!in) break;
+    in.read(reinterpret_cast<char*>(&check), sizeof check);
+    if (!in || check != record_check(kind, step, r.payload.data(), n)) break;
     if (r.kind == JournalKind::kCheckpoint) {
       if (n % sizeof(double) != 0) break;
       out.inputs.insert(out.inputs.end(), pending.begin(), pending.end());
@@ -90,6 +105,8 @@ void StepJournal::add(JournalKind kind, std::uint64_t step, const std::vector<st
   write(&step, sizeof step);
   write(&n, sizeof n);
   write(payload.data(), payload.size());
+  const std::uint32_t check = record_check(k, step, payload.data(), payload.size());
+  write(&check, sizeof check);
 }
 
 void StepJournal::checkpoint(std::uint64_t k, const std::vector<double>& state) {

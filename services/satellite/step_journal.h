@@ -9,7 +9,7 @@
 // controllers' states come out bit for bit the same, which the mark's state checks — and carries on live
 // from the mark: the inputs of the steps after it come again from its partners' DDS histories
 // (kStreamDepth deep). Records: kind (1 byte), step (8), payload length (4), payload (CDR of the message, or
-// the checkpoint state as doubles).
+// the checkpoint state as doubles), FNV-1a check (4) — host byte order: a journal is read where written.
 #pragma once
 #include <cstdint>
 #include <cstdio>

@@ -70,6 +70,32 @@ TEST(DeploymentKeys, ErrorsNameTheKey) {
   EXPECT_EQ(e.file(), "command line");
 }
 
+TEST(DeploymentKeys, RestartOnFailureKeys) {
+  Scenario sc = load_scenario_text(kHead, "s.yaml");
+  EXPECT_FALSE(sc.run.restart_on_failure);
+  EXPECT_EQ(sc.run.checkpoint_every_steps, 50);
+  EXPECT_EQ(sc.run.max_restarts_per_satellite, 3);
+  sc = load_scenario_text(
+      kHead + "run: {restart_on_failure: true, checkpoint_every_steps: 7, max_restarts_per_satellite: 1}\n",
+      "s.yaml");
+  EXPECT_TRUE(sc.run.restart_on_failure);
+  EXPECT_EQ(sc.run.checkpoint_every_steps, 7);
+  EXPECT_EQ(sc.run.max_restarts_per_satellite, 1);
+  ScenarioOverrides o;
+  o.restart_on_failure = true;
+  EXPECT_TRUE(load_scenario_text(kHead, "s.yaml", o).run.restart_on_failure);
+  // The steps after a mark come again from the partners' histories: a mark at least every 500 steps.
+  ScenarioError e = error_of(kHead + "run: {checkpoint_every_steps: 501}\n");
+  EXPECT_EQ(e.key(), "run.checkpoint_every_steps");
+  EXPECT_EQ(e.line(), 8);
+  e = error_of(kHead + "run: {checkpoint_every_steps: 0}\n");
+  EXPECT_EQ(e.key(), "run.checkpoint_every_steps");
+  e = error_of(kHead + "run: {restart_on_failure: sometimes}\n");
+  EXPECT_EQ(e.key(), "run.restart_on_failure");
+  e = error_of(kHead + "run: {max_restarts_per_satellite: -1}\n");
+  EXPECT_EQ(e.key(), "run.max_restarts_per_satellite");
+}
+
 TEST(HostPlan, PlacesEveryProcess) {
   const Scenario sc = load_scenario_text(kHead, "s.yaml");
   const HostPlan p = load_host_plan_text(
