@@ -68,6 +68,7 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts) {
   fdds::DomainParticipantQos q;
   factory->get_default_participant_qos(q);
   q.name(opts.name.c_str());
+  if (opts.participant_id >= 0) q.wire_protocol().participant_id = opts.participant_id;
   auto& disc = q.wire_protocol().builtin.discovery_config;
   disc.leaseDuration = seconds(opts.lease_duration_s);
   disc.leaseDuration_announcementperiod = seconds(opts.lease_duration_s / 5.0);

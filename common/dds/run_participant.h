@@ -39,6 +39,10 @@ struct ParticipantOptions {
   // DDS Security (dds/security_qos.h): the run's PKI directory and this participant's identity in it.
   std::string security_dir;
   std::string security_identity;  // empty: no DDS Security
+  // RTPS participant id (its ports: 7410 + 250 domain + 2 id ...); -1: the first free one. A restarted
+  // satellite takes one no process of the run had: peers that sent to a dead participant keep its shared-
+  // memory port mapped, and a successor opening the same port anew would never hear them.
+  int participant_id = -1;
 };
 
 class RunParticipant {

@@ -40,7 +40,7 @@ void set_security(ParticipantOptions& opts, const Scenario& sc, const std::strin
 }
 
 ServiceNode::ServiceNode(const Scenario& sc, std::string process_name, constellation::ProcessRole role,
-                         std::string run_id, std::string scenario_digest, int generation)
+                         std::string run_id, std::string scenario_digest, int generation, int participant_id)
     : name_(std::move(process_name)),
       role_(role),
       run_id_(std::move(run_id)),
@@ -51,8 +51,12 @@ ServiceNode::ServiceNode(const Scenario& sc, std::string process_name, constella
   opts.domain_id = sc.run.domain_id;
   opts.transport = sc.run.transport;
   opts.name = participant_name(name_, run_id_, generation);
+  opts.participant_id = participant_id;
   set_security(opts, sc, name_);
   opts.expected_participants = static_cast<int>(sc.satellites.size()) + 8;
+  // A restarted satellite (participant id from the top of the range) probes every id: two restarted ones
+  // must find each other, and neither is in the others' range (UDP discovery on 127.0.0.1, TOOLCHAIN.md §9).
+  if (participant_id >= 0) opts.expected_participants = 120;
   fdds::StatusMask mask = fdds::StatusMask::none();
   dds_ = std::make_unique<RunParticipant>(opts, run_id_, this, mask);
   const int n_proc = static_cast<int>(sc.satellites.size()) + 16;

@@ -36,9 +36,9 @@ void set_security(ParticipantOptions& opts, const Scenario& sc, const std::strin
 class ServiceNode : public fdds::DomainParticipantListener {
  public:
   // generation: 0, or N for the N-th restart of a satellite (its participant name says so,
-  // participant_owners.h).
+  // participant_owners.h); participant_id: ParticipantOptions::participant_id.
   ServiceNode(const Scenario& sc, std::string process_name, constellation::ProcessRole role,
-              std::string run_id, std::string scenario_digest, int generation = 0);
+              std::string run_id, std::string scenario_digest, int generation = 0, int participant_id = -1);
   ~ServiceNode() override;
 
   RunParticipant& dds() { return *dds_; }

@@ -213,6 +213,15 @@ inline Transport transport_with_security(Transport kind, bool secure) {
   return secure && kind == Transport::kShm ? Transport::kLocal : kind;
 }
 
+// The transport of a run with restart_on_failure. Measured with Fast DDS 2.9.1: after satellites were killed
+// with -9 and restarted on shm, a later restart's participant was at times heard by nobody — the killed
+// listeners stay registered in the domain's shared multicast discovery port. local discovers over UDP
+// unicast on 127.0.0.1 (each participant's own port; a restart takes an id nobody had) and still sends the
+// data through SHM.
+inline Transport transport_with_restarts(Transport kind, bool restarts) {
+  return restarts && kind == Transport::kShm ? Transport::kLocal : kind;
+}
+
 struct TransportOptions {
   Transport kind = Transport::kShm;
   // lan, discovery-server: the interface DDS binds to, by name (eth0) or IPv4 address. Empty: 127.0.0.1.

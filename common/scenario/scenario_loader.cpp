@@ -1096,6 +1096,7 @@ void apply_overrides(Scenario& sc, const ScenarioOverrides& o) {
     sc.run.security_dir = *o.security_dir;
   }
   sc.run.transport.kind = transport_with_security(sc.run.transport.kind, sc.run.security);
+  sc.run.transport.kind = transport_with_restarts(sc.run.transport.kind, sc.run.restart_on_failure);
 }
 
 }  // namespace

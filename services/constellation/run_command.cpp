@@ -167,6 +167,7 @@ class Launcher {
         start_processes();
         return print_commands();
       }
+      remove_leftover_ports();
       open_progress_reader();
       start_processes();
     } catch (const std::exception& e) {
@@ -323,6 +324,17 @@ class Launcher {
     if (!removed.empty() && !o_.quiet) {
       std::cerr << "constellation: removed " << removed.size() << " shared-memory port files of domain "
                 << sc_.run.domain_id << " left by the killed process" << std::endl;
+    }
+  }
+
+  // Port files of this domain that no live process uses, left by an earlier run whose processes were killed:
+  // a participant opening such a port anew would not be heard by peers (TOOLCHAIN.md §2).
+  void remove_leftover_ports() {
+    if (plan_) return;
+    const auto removed = remove_unmapped_shm_ports(sc_.run.domain_id);
+    if (!removed.empty() && !o_.quiet) {
+      std::cerr << "constellation: removed " << removed.size() << " shared-memory port files of domain "
+                << sc_.run.domain_id << " left by an earlier run" << std::endl;
     }
   }
 
@@ -488,7 +500,9 @@ class Launcher {
       }
     }
     stop_all();
-    clean_shared_memory(failed);
+    std::vector<ChildProcess> dead = failed;
+    dead.insert(dead.end(), restarted_.begin(), restarted_.end());
+    clean_shared_memory(dead);
     if (failed.empty()) {
       std::cerr << "constellation: a process ended before the run completed" << std::endl;
     }
@@ -563,7 +577,7 @@ class Launcher {
   // --restart-on-failure: a satellite that died (killed or failed) is started again as the next generation
   // of itself, which resumes from its checkpoint journal; false once one has died more often than allowed.
   bool restart_dead_satellites() {
-    if (!sc_.run.restart_on_failure || plan_) return true;
+    if (!sc_.run.restart_on_failure) return true;
     for (std::size_t i = 0; i < children_.size(); ++i) {
       const ChildProcess dead = children_[i];
       if (dead.running || !(dead.signaled || dead.exit_code != 0) || !satellite_args_.count(dead.name))
@@ -581,8 +595,16 @@ class Launcher {
                 << dead.describe_exit() << " near step " << step
                 << "; restarting it from its checkpoint (restart " << n << " of "
                 << sc_.run.max_restarts_per_satellite << ")" << std::endl;
+      // A participant id no process of the run had, from the top of the domain's range down (the others
+      // took the first free ones from 0 up): peers keep a dead participant's shared-memory ports mapped.
+      const int participant_id = 119 - static_cast<int>(restarted_.size());
+      if (participant_id < static_cast<int>(sc_.satellites.size()) + 8) {
+        std::cerr << "constellation: no DDS participant id left for another restart" << std::endl;
+        return false;
+      }
       auto args = satellite_args_.at(dead.name);
-      args.insert(args.end(), {"--generation", std::to_string(n)});
+      args.insert(args.end(),
+                  {"--generation", std::to_string(n), "--participant-id", std::to_string(participant_id)});
       children_.erase(children_.begin() + static_cast<std::ptrdiff_t>(i));
       exit_order_.erase(std::remove(exit_order_.begin(), exit_order_.end(), dead.name), exit_order_.end());
       restarted_.push_back(dead);
@@ -775,6 +797,12 @@ int run_command(const RunCommandOptions& o) {
     }
   } catch (const ScenarioError& e) {
     std::cerr << e.what() << std::endl;
+    return 2;
+  }
+  if (plan && sc.run.restart_on_failure) {
+    std::cerr << "constellation: restart on failure is for one-host runs (the launcher restarts its own "
+                 "children); not with --hosts"
+              << std::endl;
     return 2;
   }
   if (o.print_commands && !plan) {

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   CLI::App app{"satellite: integrates one spacecraft of a scenario in lock-step with the run over DDS"};
   cs::ServiceArgs args;
   std::string sat_id, checkpoint_dir;
-  int generation = 0;
+  int generation = 0, participant_id = -1;
   cs::add_service_args(app, args);
   app.add_option("--id", sat_id, "id of the satellite in the scenario")->required();
   app.add_option("--checkpoint-dir", checkpoint_dir,
@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   app.add_option("--generation", generation,
                  "restart on failure: the N-th restart of this satellite, resumed from its journal")
       ->check(CLI::Range(0, 999));
+  app.add_option("--participant-id", participant_id, "RTPS participant id (default: the first free one)")
+      ->check(CLI::Range(0, 119));
   CLI11_PARSE(app, argc, argv);
   cs::resolve_transport(args);
   try {
@@ -28,9 +30,9 @@ int main(int argc, char** argv) {
       std::cerr << "satellite: no satellite '" << sat_id << "' in " << args.scenario_path << std::endl;
       return 2;
     }
-    cs::SatelliteServiceOptions o{sat_id, args.run_id,
-                                  cs::scenario_fingerprint(args.scenario_path, args.overrides),
-                                  checkpoint_dir, generation};
+    cs::SatelliteServiceOptions o{
+        sat_id,         args.run_id, cs::scenario_fingerprint(args.scenario_path, args.overrides),
+        checkpoint_dir, generation,  participant_id};
     return cs::run_satellite_service(sc, o);
   } catch (const std::exception& e) {
     std::cerr << "satellite " << sat_id << ": " << e.what() << std::endl;

@@ -62,7 +62,7 @@ class SatelliteService : public fdds::DataReaderListener {
       : sc_(sc),
         spec_(*sc.find(o.sat_id)),
         node_(sc, dds::satellite_process_name(o.sat_id), constellation::ROLE_SATELLITE, o.run_id,
-              o.scenario_digest, o.generation),
+              o.scenario_digest, o.generation, o.participant_id),
         jitter_(sc.run.debug_publish_jitter_us,
                 sc.run.seed ^ std::hash<std::string>{}(o.sat_id) ^
                     static_cast<std::uint64_t>(Clock::now().time_since_epoch().count())) {
@@ -155,6 +155,7 @@ class SatelliteService : public fdds::DataReaderListener {
     if (int rc = wait_until_ready(); rc != 0) return rc;
     node_.publish_status(constellation::PROC_READY, 0, 0, "");
     if (int rc = wait_for_first_grant(); rc != 0) return rc;
+    if (replaying_) std::cout << node_.name() << ": matched and granted; integrating again" << std::endl;
     return step_loop();
   }
 
@@ -248,6 +249,7 @@ class SatelliteService : public fdds::DataReaderListener {
 
   int wait_until_ready() {
     const auto deadline = Clock::now() + std::chrono::seconds(120);
+    auto next_report = Clock::now() + std::chrono::seconds(10);
     for (;;) {
       fdds::PublicationMatchedStatus pm;
       state_writer_->get_publication_matched_status(pm);
@@ -274,6 +276,14 @@ class SatelliteService : public fdds::DataReaderListener {
       }
       if (Clock::now() > deadline) {
         return fail("not matched with the environment and the supervisor within 120 s");
+      }
+      if (Clock::now() > next_report) {  // what it waits for, every 10 s
+        std::cout << node_.name() << ": waiting to be matched: environment model "
+                  << (have_model_ ? "held" : "missing") << ", state readers " << pm.current_count << " of "
+                  << state_readers << ", sample writers " << sm.current_count << ", grant writers "
+                  << rcm.current_count << ", formation "
+                  << (formation_->matched(recorders) ? "matched" : "not matched") << std::endl;
+        next_report = Clock::now() + std::chrono::seconds(10);
       }
       if (!wait_once(std::chrono::milliseconds(1000))) return fail(stop_);
     }
@@ -490,10 +500,24 @@ class SatelliteService : public fdds::DataReaderListener {
       stepping_ = true;
       advance_while_possible();
     }
+    std::uint64_t seen = UINT64_MAX;
+    auto since = Clock::now();
     for (;;) {
       {
         std::lock_guard<std::mutex> lock(step_mutex_);
         if (finished_) break;
+        if (k_ != seen) {
+          seen = k_;
+          since = Clock::now();
+        } else if (Clock::now() - since > std::chrono::seconds(10)) {
+          // Held for 10 s: say what step k waits for (a peer down, or a bug).
+          std::cout << node_.name() << ": step " << k_ << " waits 10 s: environment sample "
+                    << (samples_.count(k_) ? "held" : "missing") << ", grant "
+                    << (node_.grants().granted(k_) ? "held" : "missing") << " (through "
+                    << node_.grants().granted_through() << ")" << (replaying_ ? ", replaying" : "")
+                    << std::endl;
+          since = Clock::now();
+        }
       }
       if (!wait_once(std::chrono::milliseconds(1000))) return fail(stop_);
     }

@@ -16,6 +16,7 @@ struct SatelliteServiceOptions {
   std::string checkpoint_dir;
   // ... and, for a restart, which one (1, 2, ...): the satellite resumes from its journal's last mark.
   int generation = 0;
+  int participant_id = -1;  // a restart: an RTPS participant id no process of the run had (run_participant.h)
 };
 
 // Returns the process exit code (0: the run finished; non-zero: why it did not).

@@ -4,9 +4,13 @@
 //   deployment_bench [--satellites N] [--duration S]
 //       the same scenario over shm (the baseline, in the same run), local, discovery-server, and DDS Security
 //       (--secure): sim s / wall s, ratio to the baseline, start-up, and the digest (must be equal)
+//   deployment_bench --restart [--satellites 8] [--duration 20000]
+//       --restart-on-failure: the journals' cost on a run without faults, and a run with one satellite killed
+//       (-9) at 40 % of the run: extra wall time, the restart's replay, and the digest (must be equal)
 //   deployment_bench --soak [--satellites 64] [--duration 86400]
 //       one long recorded run: speed, the resident memory of the run's processes early and late (growth),
 //       and the recorder's exact count of satellite states against N · (steps + 1)
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -126,6 +130,91 @@ int compare_transports(int n, double duration_s, const std::string& work) {
 }
 
 // Resident memory (VmRSS, KiB) of the descendants of `root`, by process name.
+// The launcher started in the background (stdout and stderr to <out>.log).
+pid_t start_run(const std::string& scenario, const std::string& out, const std::vector<std::string>& extra) {
+  std::filesystem::remove_all(out);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string exe = std::string(CS_BIN_DIR) + "/constellation";
+    const std::string log = out + ".log";
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    std::vector<std::string> args{exe, "run", scenario, "--out", out, "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(exe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// The satellite process of a run with this id (a child of the launcher), or -1.
+pid_t satellite_of(pid_t launcher, const std::string& id) {
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string d = e.path().filename().string();
+    if (d.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream st(e.path() / "stat");
+    std::string line;
+    if (!std::getline(st, line) || line.rfind(')') == std::string::npos) continue;
+    std::istringstream rest(line.substr(line.rfind(')') + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid != launcher) continue;
+    std::ifstream cmd(e.path() / "cmdline");
+    const std::string argv((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
+    if (argv.find(std::string("--id") + '\0' + id + '\0') != std::string::npos) return std::stoi(d);
+  }
+  return -1;
+}
+
+int restart_cost(int n, double duration_s, const std::string& work) {
+  const std::string scenario = write_scenario(work, n, duration_s, 155);
+  std::cout << "deployment_bench --restart: " << n << " satellites, " << duration_s
+            << " s simulated, dt = 1 s, recorder on, shm, batch\n\n";
+  const RunResult plain = run_with(scenario, work + "/plain", "--domain 155");
+  const RunResult journaled = run_with(scenario, work + "/journaled", "--domain 155 --restart-on-failure");
+  if (!plain.ok || !journaled.ok) return 1;
+  const double plain_wall = duration_s / plain.speed;
+  // The killed run: sat-003 dies at 40 % of the plain run's wall time.
+  const std::string out = work + "/killed";
+  const auto t0 = Clock::now();
+  const pid_t pid = start_run(scenario, out, {"--domain", "155", "--restart-on-failure"});
+  std::this_thread::sleep_for(std::chrono::duration<double>(plain.startup_s + 0.4 * plain_wall));
+  const pid_t victim = satellite_of(pid, "sat-003");
+  if (victim > 0) ::kill(victim, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const double killed_wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const RunResult killed = read_result(out);
+  const std::string log = read_file(out + "/logs/satellite-sat-003~1.log");
+  std::smatch m;
+  const bool replayed = std::regex_search(log, m, std::regex(R"(replayed (\d+) steps in ([0-9.e-]+) s)"));
+  std::printf("| run | sim s / wall s | ratio to plain | digest |\n|---|---:|---:|---|\n");
+  std::printf("| plain (baseline) | %.0fx | 1.00 | %s |\n", plain.speed, plain.digest.substr(0, 12).c_str());
+  std::printf("| --restart-on-failure, no fault (journals) | %.0fx | %.2f | %s |\n", journaled.speed,
+              journaled.speed / plain.speed, journaled.digest == plain.digest ? "= plain" : "DIFFERENT");
+  if (!killed.ok || victim <= 0) {
+    std::cout << "| sat-003 killed at 40 % | failed (victim " << victim << ") | | |\n"
+              << read_file(out + ".log");
+    return 1;
+  }
+  std::printf("| sat-003 killed at 40 %% | %.0fx | %.2f | %s |\n", killed.speed, killed.speed / plain.speed,
+              killed.digest == plain.digest ? "= plain" : "DIFFERENT");
+  std::printf("\nkilled run: %.2f s wall against %.2f s (journaled, no fault): a restart costs %.2f s",
+              killed_wall, duration_s / journaled.speed + journaled.startup_s,
+              killed_wall - duration_s / journaled.speed - journaled.startup_s);
+  if (replayed) std::printf(", of which replaying %s steps %s s", m[1].str().c_str(), m[2].str().c_str());
+  std::uintmax_t journal_bytes = 0;
+  for (const auto& e : std::filesystem::directory_iterator(work + "/journaled/checkpoints"))
+    journal_bytes += std::filesystem::file_size(e.path());
+  std::printf("\njournals: %.1f MB for %d satellites (%.0f bytes per satellite-step)\n", journal_bytes / 1e6,
+              n, static_cast<double>(journal_bytes) / n / (duration_s + 1));
+  return killed.digest == plain.digest && journaled.digest == plain.digest ? 0 : 1;
+}
+
 std::map<std::string, long> rss_of_descendants(pid_t root) {
   std::map<pid_t, pid_t> parent;
   std::map<pid_t, std::string> name;
@@ -163,16 +252,7 @@ int soak(int n, double duration_s, const std::string& work) {
   const std::string out = work + "/soak";
   std::cout << "deployment_bench --soak: " << n << " satellites, " << duration_s
             << " s simulated (dt = 1 s), recorder on, shm\n";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const std::string exe = std::string(CS_BIN_DIR) + "/constellation";
-    const std::string log = out + ".log";
-    std::freopen(log.c_str(), "w", stdout);
-    std::freopen(log.c_str(), "a", stderr);
-    ::execl(exe.c_str(), exe.c_str(), "run", scenario.c_str(), "--out", out.c_str(), "--domain", "154",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = start_run(scenario, out, {"--domain", "154"});
   const auto t0 = Clock::now();
   std::vector<std::pair<double, std::map<std::string, long>>> samples;
   int status = 0;
@@ -188,7 +268,8 @@ int soak(int n, double duration_s, const std::string& work) {
     return 1;
   }
   // Early: the first sample after two fifths of the run (start-up behind, and the writers' histories, 1000
-  // steps deep, full when the run has 2500 steps or more); late: the last full sample (before processes leave).
+  // steps deep, full when the run has 2500 steps or more); late: the last full sample (before processes
+  // leave).
   const auto& early = samples[samples.size() * 2 / 5];
   std::size_t last = samples.size() - 1;
   while (last > 0 && samples[last].second.size() < early.second.size()) --last;
@@ -220,13 +301,16 @@ int main(int argc, char** argv) {
   CLI::App app{"deployment_bench: transports and DDS Security against shm; --soak: a long recorded run"};
   int n = 0;
   double duration = 0;
-  bool soak_mode = false;
+  bool soak_mode = false, restart_mode = false;
   std::string work = "/tmp/cs-deployment-bench";
   app.add_option("--satellites", n, "satellites (default 8; 64 with --soak)");
   app.add_option("--duration", duration, "simulated seconds (default 3000; 86400 with --soak)");
   app.add_flag("--soak", soak_mode, "one long recorded run: memory growth and exact sample counts");
+  app.add_flag("--restart", restart_mode,
+               "--restart-on-failure: journal cost, and a satellite killed and restarted");
   app.add_option("--work-dir", work, "where the runs go")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (restart_mode) return restart_cost(n > 0 ? n : 8, duration > 0 ? duration : 20000, work);
   if (soak_mode) return soak(n > 0 ? n : 64, duration > 0 ? duration : 86400, work);
   return compare_transports(n > 0 ? n : 8, duration > 0 ? duration : 3000, work);
 }

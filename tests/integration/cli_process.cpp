@@ -49,6 +49,7 @@ void wait_cli(CliRun& r, double timeout_s) {
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > timeout_s) {
       kill(r.pid, SIGKILL);
       waitpid(r.pid, &status, 0);
+      r.signaled = true;
       ADD_FAILURE() << "constellation did not exit within " << timeout_s << " s; output:\n"
                     << read_file(r.output_path);
       break;
@@ -56,6 +57,19 @@ void wait_cli(CliRun& r, double timeout_s) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));  // test harness polling, not simulator code
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+CliStopper::~CliStopper() {
+  if (run.pid <= 0 || run.exit_code != -1 || run.signaled) return;
+  int status = 0;
+  if (waitpid(run.pid, &status, WNOHANG) == run.pid) return;
+  kill(run.pid, SIGTERM);
+  for (int i = 0; i < 500 && waitpid(run.pid, &status, WNOHANG) != run.pid; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // test harness polling
+  if (kill(run.pid, 0) == 0) {
+    kill(run.pid, SIGKILL);
+    waitpid(run.pid, &status, 0);
+  }
 }
 
 CliRun run_cli(const std::vector<std::string>& args, const std::string& output_path, double timeout_s) {

@@ -23,6 +23,13 @@ CliRun start_cli(const std::vector<std::string>& args, const std::string& output
 void wait_cli(CliRun& run, double timeout_s);
 CliRun run_cli(const std::vector<std::string>& args, const std::string& output_path, double timeout_s = 120);
 
+// Stops a launcher a test leaves behind (an ASSERT returning early): SIGTERM (it stops its processes), then
+// SIGKILL after 10 s — else it would go on, orphaned, on the test's DDS domain and disturb the next test.
+struct CliStopper {
+  CliRun& run;
+  ~CliStopper();
+};
+
 std::string read_file(const std::string& path);
 nlohmann::json read_json(const std::string& path);
 std::string temp_dir(const std::string& name);

@@ -15,18 +15,17 @@
 
 #include "ProcessStatusPubSubTypes.h"
 #include "cli_process.h"
-#include "run_watch.h"
 #include "dds/qos_profiles.h"
 #include "dds/run_participant.h"
 #include "dds/topic_names.h"
 #include "recording/recording_file.h"
+#include "run_watch.h"
 
 namespace cs::test {
 namespace {
 
 const std::string kScenario = std::string(CS_SOURCE_DIR) + "/tests/integration/failure-injection-4sat.yaml";
 constexpr std::uint64_t kSteps = 300;
-
 
 struct InjectResult {
   int exit_code = -1;
@@ -106,7 +105,8 @@ TEST(FailureInjection, InjectedIntoAPacedRunRecordedAndReproducedInBatch) {
   CliRun run =
       start_cli({"run", kScenario, "--out", run_dir, "--realtime", "20", "--domain", "80", "--quiet"},
                 out + "/run.log");
-  ASSERT_GE(lowest_satellite_step(80, 4, 20, 30), 20u) << "the run did not reach step 20:\n" << read_file(out + "/run.log");
+  ASSERT_GE(lowest_satellite_step(80, 4, 20, 30), 20u) << "the run did not reach step 20:\n"
+                                                       << read_file(out + "/run.log");
 
   // A valid injection while it runs: accepted at a step beyond the grants given (so past step 20).
   const InjectResult off =

@@ -99,6 +99,7 @@ void run_trial(const Trial& t, int domain, int index) {
   CliRun r = start_cli(
       {"run", kDefault, "--out", out + "/run", "--realtime", "50", "--domain", std::to_string(domain)},
       out + "/cli.log");
+  const CliStopper stopper{r};
   const std::vector<pid_t> kids = wait_for_children(r.pid, 6);
   ASSERT_EQ(kids.size(), 6u) << read_file(out + "/cli.log");
   const std::uint64_t reached =

@@ -20,19 +20,18 @@
 #include "RunControlPubSubTypes.h"
 #include "SatelliteStatePubSubTypes.h"
 #include "cli_process.h"
-#include "run_watch.h"
 #include "dds/qos_profiles.h"
 #include "dds/run_participant.h"
 #include "dds/service_node.h"
 #include "dds/topic_names.h"
 #include "recording/recording_file.h"
+#include "run_watch.h"
 
 namespace cs::test {
 namespace {
 
 const std::string kScenario = std::string(CS_SOURCE_DIR) + "/tests/integration/failure-injection-4sat.yaml";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 
 // One hostile participant: writers on the run's topics (and alpha's sample partition) with the services' QoS.
 struct Rogue {

@@ -63,6 +63,7 @@ TEST(RestartOnFailure, KilledSatellitesResumeFromCheckpointsWithTheSameDigest) {
   CliRun r = start_cli({"run", scenario, "--out", dir + "/run", "--duration", kDuration, "--realtime", "100",
                         "--domain", std::to_string(domain), "--restart-on-failure"},
                        dir + "/run.log");
+  const CliStopper stopper{r};
   ASSERT_EQ(wait_for_children(r.pid, 5).size(), 5u) << read_file(dir + "/run.log");
   const std::string run_id = wait_for_run_id(dir + "/run.log", 15);
   // Kill at these steps (of the slowest satellite): the deputy, the chief, the deputy's restart.
@@ -70,7 +71,8 @@ TEST(RestartOnFailure, KilledSatellitesResumeFromCheckpointsWithTheSameDigest) {
       {700, "deputy"}, {1200, "chief"}, {1650, "deputy"}};
   std::vector<pid_t> killed;
   for (const auto& [step, id] : kills) {
-    ASSERT_GE(lowest_satellite_step(domain, 2, step, 60, run_id), step) << read_file(dir + "/run.log");
+    ASSERT_GE(lowest_satellite_step(domain, 2, step, 60, run_id, Transport::kLocal), step)
+        << read_file(dir + "/run.log");
     const pid_t victim = satellite_pid(r.pid, id);
     ASSERT_GT(victim, 0) << id;
     ASSERT_EQ(::kill(victim, SIGKILL), 0);

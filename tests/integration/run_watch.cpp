@@ -37,13 +37,14 @@ struct StatusWatch {
   eprosima::fastdds::dds::DataReader* reader = nullptr;
 };
 
-StatusWatch& watch_of(int domain) {
+StatusWatch& watch_of(int domain, Transport transport) {
   // Never destroyed: a static destructor would run after Fast DDS's own statics are gone.
   static auto* watches = new std::map<int, StatusWatch>();
   StatusWatch& w = (*watches)[domain];
   if (!w.participant) {
     dds::ParticipantOptions po;
     po.domain_id = domain;
+    po.transport.kind = transport;
     po.name = "run-watch-test";
     w.participant = std::make_unique<dds::RunParticipant>(po, "");
     w.reader = w.participant->reader(
@@ -55,8 +56,8 @@ StatusWatch& watch_of(int domain) {
 }  // namespace
 
 std::uint64_t lowest_satellite_step(int domain, std::size_t satellites, std::uint64_t step, double timeout_s,
-                                    const std::string& run_id) {
-  auto* r = watch_of(domain).reader;
+                                    const std::string& run_id, Transport transport) {
+  auto* r = watch_of(domain, transport).reader;
   std::map<std::string, std::uint64_t> steps;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (std::chrono::steady_clock::now() < deadline) {

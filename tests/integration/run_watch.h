@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "scenario/scenario.h"
+
 namespace cs::test {
 
 // The run id the launcher printed ("constellation: run <id> of ..."), waiting up to timeout_s; "" if none.
@@ -12,7 +14,8 @@ std::string wait_for_run_id(const std::string& launcher_log, double timeout_s);
 
 // The lowest step that all `satellites` satellites of the run on the domain have reported, once it reaches
 // `step` (waiting up to timeout_s); 0 when it does not in time. With run_id, only that run's statuses count.
+// transport: the run's (a run with restarts or security is on local).
 std::uint64_t lowest_satellite_step(int domain, std::size_t satellites, std::uint64_t step, double timeout_s,
-                                    const std::string& run_id = "");
+                                    const std::string& run_id = "", Transport transport = Transport::kShm);
 
 }  // namespace cs::test

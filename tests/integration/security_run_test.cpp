@@ -20,7 +20,6 @@ namespace {
 
 const std::string kScenario = std::string(CS_SOURCE_DIR) + "/tests/integration/failure-injection-4sat.yaml";
 
-
 struct Attempt {
   int exit_code = -1;
   std::string output;

@@ -81,6 +81,7 @@ TEST(DeploymentKeys, RestartOnFailureKeys) {
   EXPECT_TRUE(sc.run.restart_on_failure);
   EXPECT_EQ(sc.run.checkpoint_every_steps, 7);
   EXPECT_EQ(sc.run.max_restarts_per_satellite, 1);
+  EXPECT_EQ(sc.run.transport.kind, Transport::kLocal);  // shm with restarts: local (scenario.h)
   ScenarioOverrides o;
   o.restart_on_failure = true;
   EXPECT_TRUE(load_scenario_text(kHead, "s.yaml", o).run.restart_on_failure);
