@@ -133,6 +133,8 @@ int compare_transports(int n, double duration_s, const std::string& work) {
 // The launcher started in the background (stdout and stderr to <out>.log).
 pid_t start_run(const std::string& scenario, const std::string& out, const std::vector<std::string>& extra) {
   std::filesystem::remove_all(out);
+  std::cout.flush();  // the child must not print the parent's buffered output again
+  std::fflush(stdout);
   const pid_t pid = ::fork();
   if (pid == 0) {
     const std::string exe = std::string(CS_BIN_DIR) + "/constellation";
@@ -173,10 +175,11 @@ pid_t satellite_of(pid_t launcher, const std::string& id) {
 int restart_cost(int n, double duration_s, const std::string& work) {
   const std::string scenario = write_scenario(work, n, duration_s, 155);
   std::cout << "deployment_bench --restart: " << n << " satellites, " << duration_s
-            << " s simulated, dt = 1 s, recorder on, shm, batch\n\n";
+            << " s simulated, dt = 1 s, recorder on, batch; a run with restarts is on transport local\n\n";
   const RunResult plain = run_with(scenario, work + "/plain", "--domain 155");
+  const RunResult local = run_with(scenario, work + "/local", "--domain 155 --transport local");
   const RunResult journaled = run_with(scenario, work + "/journaled", "--domain 155 --restart-on-failure");
-  if (!plain.ok || !journaled.ok) return 1;
+  if (!plain.ok || !local.ok || !journaled.ok) return 1;
   const double plain_wall = duration_s / plain.speed;
   // The killed run: sat-003 dies at 40 % of the plain run's wall time.
   const std::string out = work + "/killed";
@@ -193,7 +196,10 @@ int restart_cost(int n, double duration_s, const std::string& work) {
   std::smatch m;
   const bool replayed = std::regex_search(log, m, std::regex(R"(replayed (\d+) steps in ([0-9.e-]+) s)"));
   std::printf("| run | sim s / wall s | ratio to plain | digest |\n|---|---:|---:|---|\n");
-  std::printf("| plain (baseline) | %.0fx | 1.00 | %s |\n", plain.speed, plain.digest.substr(0, 12).c_str());
+  std::printf("| plain, shm (baseline) | %.0fx | 1.00 | %s |\n", plain.speed,
+              plain.digest.substr(0, 12).c_str());
+  std::printf("| plain, local | %.0fx | %.2f | %s |\n", local.speed, local.speed / plain.speed,
+              local.digest == plain.digest ? "= plain" : "DIFFERENT");
   std::printf("| --restart-on-failure, no fault (journals) | %.0fx | %.2f | %s |\n", journaled.speed,
               journaled.speed / plain.speed, journaled.digest == plain.digest ? "= plain" : "DIFFERENT");
   if (!killed.ok || victim <= 0) {
@@ -203,7 +209,7 @@ int restart_cost(int n, double duration_s, const std::string& work) {
   }
   std::printf("| sat-003 killed at 40 %% | %.0fx | %.2f | %s |\n", killed.speed, killed.speed / plain.speed,
               killed.digest == plain.digest ? "= plain" : "DIFFERENT");
-  std::printf("\nkilled run: %.2f s wall against %.2f s (journaled, no fault): a restart costs %.2f s",
+  std::printf("\nkilled run: %.2f s wall against %.2f s (journaled, no fault): a restart costs %.2f s (run-to-run noise is about +-1 s)",
               killed_wall, duration_s / journaled.speed + journaled.startup_s,
               killed_wall - duration_s / journaled.speed - journaled.startup_s);
   if (replayed) std::printf(", of which replaying %s steps %s s", m[1].str().c_str(), m[2].str().c_str());
@@ -212,6 +218,7 @@ int restart_cost(int n, double duration_s, const std::string& work) {
     journal_bytes += std::filesystem::file_size(e.path());
   std::printf("\njournals: %.1f MB for %d satellites (%.0f bytes per satellite-step)\n", journal_bytes / 1e6,
               n, static_cast<double>(journal_bytes) / n / (duration_s + 1));
+  std::printf("journal cost = journaled speed / local speed = %.2f\n", journaled.speed / local.speed);
   return killed.digest == plain.digest && journaled.digest == plain.digest ? 0 : 1;
 }
 

@@ -2,7 +2,8 @@
 // one after the first kill) has its deputy killed with -9 twice and its chief once, at steps read from the
 // run; the launcher restarts each from its checkpoint journal, the run completes, and the state digest
 // equals that of the same scenario run without any kill. The recording holds every state of every
-// satellite (the repeats of the restarted ones counted, not gaps). DDS domains 125-126.
+// satellite (the repeats of the restarted ones counted, not gaps). The run is on transport local (what a run
+// with restarts on shm uses, scenario.h transport_with_restarts). DDS domains 125-126.
 #include <signal.h>
 
 #include <filesystem>
