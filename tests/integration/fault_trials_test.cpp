@@ -3,7 +3,7 @@
 // Each trial checks: the launcher exits non-zero within the bound, naming the killed process and signal 9;
 // summary.json names it; no process of the run is left; no shared-memory segment of the run is left in
 // /dev/shm; the recording reads and holds every satellite state from step 0 up to the kill (for a killed
-// recorder: up to its last flushed chunk, at most chunk_max_wall_s before the kill). DDS domains 161-164.
+// recorder: up to its last flushed chunk, at most chunk_max_wall_s before the kill). DDS domains 161-168.
 #include <signal.h>
 #include <unistd.h>
 
@@ -164,7 +164,11 @@ std::vector<Trial> trials_of(const std::string& kind, int domain) {
 void run_trials(const std::string& kind, int domain) {
   int i = 0;
   for (const Trial& t : trials_of(kind, domain)) {
-    run_trial(t, domain, i++);
+    // Consecutive trials on two domains: a participant that lives on in this process (the status watch)
+    // keeps the killed run's shared-memory ports mapped, and the next run's processes, taking the same
+    // participant ids, would open those ports anew — unheard by it (docs/deployment.md "Restart on failure").
+    run_trial(t, domain + 4 * (i % 2), i);
+    ++i;
     if (::testing::Test::HasFatalFailure()) return;
   }
 }
