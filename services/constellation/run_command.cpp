@@ -167,7 +167,6 @@ class Launcher {
         start_processes();
         return print_commands();
       }
-      remove_leftover_ports();
       open_progress_reader();
       start_processes();
     } catch (const std::exception& e) {
@@ -324,17 +323,6 @@ class Launcher {
     if (!removed.empty() && !o_.quiet) {
       std::cerr << "constellation: removed " << removed.size() << " shared-memory port files of domain "
                 << sc_.run.domain_id << " left by the killed process" << std::endl;
-    }
-  }
-
-  // Port files of this domain that no live process uses, left by an earlier run whose processes were killed:
-  // a participant opening such a port anew would not be heard by peers (TOOLCHAIN.md §2).
-  void remove_leftover_ports() {
-    if (plan_) return;
-    const auto removed = remove_unmapped_shm_ports(sc_.run.domain_id);
-    if (!removed.empty() && !o_.quiet) {
-      std::cerr << "constellation: removed " << removed.size() << " shared-memory port files of domain "
-                << sc_.run.domain_id << " left by an earlier run" << std::endl;
     }
   }
 
@@ -557,14 +545,27 @@ class Launcher {
     }
     show_progress(true);
     end_progress_line();
-    wait_children(10.0, false);
+    // After restarts the killed predecessors' endpoints stay matched until their lease (10 s) runs out, and
+    // leaving processes may wait on them: give that time too.
+    wait_children(restarted_.empty() ? 10.0 : 25.0, false);
     for (const auto& c : children_) {
       if (!c.running && (c.signaled || c.exit_code != 0)) return report_failure();
     }
     if (any_running(false)) {
-      std::cerr << "constellation: processes did not leave after the run ended; stopping them" << std::endl;
+      std::string names;
+      for (const auto& c : children_)
+        if (c.running && !c.infrastructure) names += " " + c.name;
+      std::cerr << "constellation: processes did not leave after the run ended:" << names << "; stopping them"
+                << std::endl;
       stop_all();
-      return 1;
+      // After restarts the run's results are complete (the supervisor confirmed every step recorded): a
+      // process slow to leave is reported, not a failure. Seen: the environment, now and then, after a
+      // satellite was killed late in a run — not understood yet (docs/deployment.md).
+      if (restarted_.empty()) return 1;
+      clean_shared_memory(restarted_);
+      add_to_summary("restarts", restarts_);
+      add_to_summary("not_left_after_run", names.substr(1));
+      return summarize();
     }
     stop_all();  // the infrastructure (discovery server) goes last
     clean_shared_memory(restarted_);
