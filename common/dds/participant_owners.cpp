@@ -31,8 +31,8 @@ ParticipantOwners::Claim ParticipantOwners::discovered(const std::string& proces
   const auto [it, first] = owner_of_name_.emplace(process, Owner{prefix, generation});
   Claim claim = Claim::kOwner;
   if (!first && it->second.prefix != prefix) {
-    const bool restart = restarts_allowed_ && generation > it->second.generation &&
-                         process.rfind(satellite_process_name(""), 0) == 0;
+    const bool restart =
+        restarts_allowed_ && generation > it->second.generation && is_satellite_process(process);
     if (!restart) {
       impostors_.insert(prefix);
       return Claim::kImpostor;

@@ -23,8 +23,8 @@ void wait_on(fdds::WaitSet& ws, std::chrono::milliseconds timeout) {
 }
 
 std::string security_identity_of(const std::string& process_name) {
-  const std::string sat = satellite_process_name("");
-  if (process_name.rfind(sat, 0) == 0) return security::satellite_identity(process_name.substr(sat.size()));
+  if (is_satellite_process(process_name))
+    return security::satellite_identity(satellite_id_of_process(process_name));
   return process_name;  // supervisor, environment, recorder: their identities have the same names
 }
 
@@ -39,33 +39,30 @@ void set_security(ParticipantOptions& opts, const Scenario& sc, const std::strin
   opts.security_identity = security_identity_of(process_name);
 }
 
-ServiceNode::ServiceNode(const Scenario& sc, std::string process_name, constellation::ProcessRole role,
-                         std::string run_id, std::string scenario_digest, int generation, int participant_id)
-    : name_(std::move(process_name)),
-      role_(role),
-      run_id_(std::move(run_id)),
-      scenario_digest_(std::move(scenario_digest)),
+ServiceNode::ServiceNode(const Scenario& sc, ProcessIdentity who)
+    : name_(std::move(who.process_name)),
+      role_(who.role),
+      run_id_(std::move(who.run_id)),
+      scenario_digest_(std::move(who.scenario_digest)),
       grants_(run_id_),
       owners_(sc.run.restart_on_failure) {
   ParticipantOptions opts;
   opts.domain_id = sc.run.domain_id;
   opts.transport = sc.run.transport;
-  opts.name = participant_name(name_, run_id_, generation);
-  opts.participant_id = participant_id;
+  opts.name = participant_name(name_, run_id_, who.generation);
+  opts.participant_id = who.participant_id;
   set_security(opts, sc, name_);
   opts.expected_participants = static_cast<int>(sc.satellites.size()) + 8;
   // A restarted satellite (participant id from the top of the range) probes every id: two restarted ones
   // must find each other, and neither is in the others' range (UDP discovery on 127.0.0.1, TOOLCHAIN.md §9).
-  if (participant_id >= 0) opts.expected_participants = 120;
+  if (who.participant_id >= 0) opts.expected_participants = 120;
   fdds::StatusMask mask = fdds::StatusMask::none();
   dds_ = std::make_unique<RunParticipant>(opts, run_id_, this, mask);
-  const int n_proc = static_cast<int>(sc.satellites.size()) + 16;
   status_writer_ = dds_->writer(dds_->topic<constellation::ProcessStatusPubSubType>(kProcessStatusTopic),
                                 latched_writer_qos(false));
   event_writer_ = dds_->writer(dds_->topic<constellation::EventPubSubType>(kEventTopic), stream_writer_qos());
   run_control_reader_ = dds_->reader(dds_->topic<constellation::RunControlPubSubType>(kRunControlTopic),
                                      latched_reader_qos(true, 1));
-  (void)n_proc;
 }
 
 ServiceNode::~ServiceNode() {

@@ -33,12 +33,19 @@ namespace cs::dds {
 std::string security_identity_of(const std::string& process_name);
 void set_security(ParticipantOptions& opts, const Scenario& sc, const std::string& process_name);
 
+// Who a process is in its run.
+struct ProcessIdentity {
+  std::string process_name;  // "supervisor", "satellite/<id>", ...
+  constellation::ProcessRole role;
+  std::string run_id;
+  std::string scenario_digest;
+  int generation = 0;       // 0, or N for the N-th restart of a satellite (participant_owners.h)
+  int participant_id = -1;  // ParticipantOptions::participant_id
+};
+
 class ServiceNode : public fdds::DomainParticipantListener {
  public:
-  // generation: 0, or N for the N-th restart of a satellite (its participant name says so,
-  // participant_owners.h); participant_id: ParticipantOptions::participant_id.
-  ServiceNode(const Scenario& sc, std::string process_name, constellation::ProcessRole role,
-              std::string run_id, std::string scenario_digest, int generation = 0, int participant_id = -1);
+  ServiceNode(const Scenario& sc, ProcessIdentity who);
   ~ServiceNode() override;
 
   RunParticipant& dds() { return *dds_; }

@@ -25,5 +25,12 @@ inline std::string satellite_partition(const std::string& run_id, const std::str
 }
 
 inline std::string satellite_process_name(const std::string& sat_id) { return "satellite/" + sat_id; }
+inline bool is_satellite_process(const std::string& process_name) {
+  return process_name.rfind(satellite_process_name(""), 0) == 0;
+}
+// The satellite id of a satellite process's name ("satellite/sat-001" -> "sat-001").
+inline std::string satellite_id_of_process(const std::string& process_name) {
+  return process_name.substr(satellite_process_name("").size());
+}
 
 }  // namespace cs::dds

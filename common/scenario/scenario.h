@@ -205,21 +205,16 @@ struct FormationSpec {
 // XML profile in FASTRTPS_DEFAULT_PROFILES_FILE.
 enum class Transport { kShm, kUdpLocalhost, kUdp, kLocal, kLan, kDiscoveryServer };
 
-// The transport a run uses once security is on. Measured with Fast DDS 2.9.1: secure participants on the
-// SHM transport alone never complete their handshakes across processes (in one process they match, through
-// intra-process delivery); with UDP on 127.0.0.1 beside SHM they do, and the data still goes through SHM.
-// A secure run on shm is therefore local.
-inline Transport transport_with_security(Transport kind, bool secure) {
-  return secure && kind == Transport::kShm ? Transport::kLocal : kind;
-}
-
-// The transport of a run with restart_on_failure. Measured with Fast DDS 2.9.1: after satellites were killed
-// with -9 and restarted on shm, a later restart's participant was at times heard by nobody — the killed
-// listeners stay registered in the domain's shared multicast discovery port. local discovers over UDP
-// unicast on 127.0.0.1 (each participant's own port; a restart takes an id nobody had) and still sends the
-// data through SHM.
-inline Transport transport_with_restarts(Transport kind, bool restarts) {
-  return restarts && kind == Transport::kShm ? Transport::kLocal : kind;
+// The transport a run really uses. shm alone is not enough in two cases, measured with Fast DDS 2.9.1, and
+// local (UDP unicast discovery on 127.0.0.1 beside SHM; the data still goes through SHM) is taken instead:
+// - security on: secure participants on the SHM transport alone never complete their handshakes across
+//   processes (in one process they match, through intra-process delivery);
+// - restart_on_failure: after satellites were killed with -9 and restarted on shm, a later restart's
+//   participant was at times heard by nobody — the killed listeners stay registered in the domain's shared
+//   multicast discovery port; on local each participant discovers on its own port and a restart takes an id
+//   nobody had.
+inline Transport effective_transport(Transport kind, bool secure, bool restarts) {
+  return (secure || restarts) && kind == Transport::kShm ? Transport::kLocal : kind;
 }
 
 struct TransportOptions {

@@ -1095,8 +1095,8 @@ void apply_overrides(Scenario& sc, const ScenarioOverrides& o) {
     sc.run.security = true;
     sc.run.security_dir = *o.security_dir;
   }
-  sc.run.transport.kind = transport_with_security(sc.run.transport.kind, sc.run.security);
-  sc.run.transport.kind = transport_with_restarts(sc.run.transport.kind, sc.run.restart_on_failure);
+  sc.run.transport.kind =
+      effective_transport(sc.run.transport.kind, sc.run.security, sc.run.restart_on_failure);
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ void apply_tool_transport(const ToolTransportOptions& o, dds::ParticipantOptions
     throw std::runtime_error("--transport lan needs --interface NAME");
   }
   if (!o.security_dir.empty()) {
-    po.transport.kind = transport_with_security(po.transport.kind, true);
+    po.transport.kind = effective_transport(po.transport.kind, /*secure=*/true, /*restarts=*/false);
     po.security_dir = o.security_dir;
     po.security_identity = o.identity;
   }

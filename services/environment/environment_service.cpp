@@ -32,7 +32,7 @@ class EnvironmentService : public fdds::DataReaderListener {
   EnvironmentService(const Scenario& sc, const EnvironmentServiceOptions& o)
       : sc_(sc),
         models_(sc.environment),
-        node_(sc, "environment", constellation::ROLE_ENVIRONMENT, o.run_id, o.scenario_digest) {
+        node_(sc, {"environment", constellation::ROLE_ENVIRONMENT, o.run_id, o.scenario_digest}) {
     auto& d = node_.dds();
     model_writer_ = d.writer(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
                              dds::latched_writer_qos(false));

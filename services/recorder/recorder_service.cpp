@@ -53,7 +53,9 @@ recording::McapCompression compression_of(const std::string& name) {
 class RecorderService {
  public:
   RecorderService(const Scenario& sc, const RecorderServiceOptions& o)
-      : sc_(sc), opts_(o), node_(sc, "recorder", constellation::ROLE_RECORDER, o.run_id, o.scenario_digest) {
+      : sc_(sc),
+        opts_(o),
+        node_(sc, {"recorder", constellation::ROLE_RECORDER, o.run_id, o.scenario_digest}) {
     RecordingSinkOptions so;
     so.path = o.out_file;
     so.mcap.profile = "";

@@ -61,8 +61,8 @@ class SatelliteService : public fdds::DataReaderListener {
   SatelliteService(const Scenario& sc, const SatelliteServiceOptions& o)
       : sc_(sc),
         spec_(*sc.find(o.sat_id)),
-        node_(sc, dds::satellite_process_name(o.sat_id), constellation::ROLE_SATELLITE, o.run_id,
-              o.scenario_digest, o.generation, o.participant_id),
+        node_(sc, {dds::satellite_process_name(o.sat_id), constellation::ROLE_SATELLITE, o.run_id,
+                   o.scenario_digest, o.generation, o.participant_id}),
         jitter_(sc.run.debug_publish_jitter_us,
                 sc.run.seed ^ std::hash<std::string>{}(o.sat_id) ^
                     static_cast<std::uint64_t>(Clock::now().time_since_epoch().count())) {

@@ -62,7 +62,7 @@ class SupervisorService {
   SupervisorService(const Scenario& sc, const SupervisorServiceOptions& o)
       : sc_(sc),
         opts_(o),
-        node_(sc, "supervisor", constellation::ROLE_SUPERVISOR, o.run_id, o.scenario_digest),
+        node_(sc, {"supervisor", constellation::ROLE_SUPERVISOR, o.run_id, o.scenario_digest}),
         schedule_(sc, !(sc.run.realtime_factor > 0)),
         requests_(node_, schedule_) {
     auto& d = node_.dds();
@@ -199,7 +199,7 @@ class SupervisorService {
   // With restart_on_failure a satellite that died is restarted by the launcher: the run waits for it (the
   // others are held by the lock-step anyway), for kRestartGrace at most.
   bool restartable(const std::string& name) const {
-    return sc_.run.restart_on_failure && name.rfind(dds::satellite_process_name(""), 0) == 0;
+    return sc_.run.restart_on_failure && dds::is_satellite_process(name);
   }
   bool restart_grace_holds(const std::set<std::string>& down) {
     static constexpr auto kRestartGrace = std::chrono::seconds(60);
@@ -234,7 +234,7 @@ class SupervisorService {
       }
       status_[name] = st;
       if (st.role() == constellation::ROLE_SATELLITE) {
-        outcome_.satellites[name.substr(std::string("satellite/").size())] = st;
+        outcome_.satellites[dds::satellite_id_of_process(name)] = st;
       }
     }
   }

@@ -7,14 +7,16 @@
 //   deployment_bench --restart [--satellites 8] [--duration 20000]
 //       --restart-on-failure: the journals' cost on a run without faults, and a run with one satellite killed
 //       (-9) at 40 % of the run: extra wall time, the restart's replay, and the digest (must be equal)
-//   deployment_bench --soak [--satellites 64] [--duration 86400]
-//       one long recorded run: speed, the resident memory of the run's processes early and late (growth),
-//       and the recorder's exact count of satellite states against N · (steps + 1)
+//   deployment_bench --soak [--satellites 64] [--duration 86400] [--step 1]
+//       one long recorded run: speed, the resident memory of the run's processes early and late (growth;
+//       every sample in <work-dir>/soak-rss.csv), and the recorder's exact count of satellite states against
+//       N · (steps + 1)
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -50,12 +52,13 @@ std::string read_file(const std::string& p) {
   return s.str();
 }
 
-std::string write_scenario(const std::string& dir, int n, double duration_s, int domain) {
+std::string write_scenario(const std::string& dir, int n, double duration_s, int domain, double step_s = 1) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   cs::bench::BenchScenarioParams p;
   p.satellites = n;
   p.duration_s = duration_s;
+  p.step_s = step_s;
   p.domain_id = domain;
   p.recording = true;
   std::ofstream(dir + "/scenario.yaml") << cs::bench::bench_scenario_yaml(p);
@@ -209,9 +212,11 @@ int restart_cost(int n, double duration_s, const std::string& work) {
   }
   std::printf("| sat-003 killed at 40 %% | %.0fx | %.2f | %s |\n", killed.speed, killed.speed / plain.speed,
               killed.digest == plain.digest ? "= plain" : "DIFFERENT");
-  std::printf("\nkilled run: %.2f s wall against %.2f s (journaled, no fault): a restart costs %.2f s (run-to-run noise is about +-1 s)",
-              killed_wall, duration_s / journaled.speed + journaled.startup_s,
-              killed_wall - duration_s / journaled.speed - journaled.startup_s);
+  std::printf(
+      "\nkilled run: %.2f s wall against %.2f s (journaled, no fault): a restart costs %.2f s (run-to-run "
+      "noise is about +-1 s)",
+      killed_wall, duration_s / journaled.speed + journaled.startup_s,
+      killed_wall - duration_s / journaled.speed - journaled.startup_s);
   if (replayed) std::printf(", of which replaying %s steps %s s", m[1].str().c_str(), m[2].str().c_str());
   std::uintmax_t journal_bytes = 0;
   for (const auto& e : std::filesystem::directory_iterator(work + "/journaled/checkpoints"))
@@ -254,11 +259,12 @@ std::map<std::string, long> rss_of_descendants(pid_t root) {
   return out;
 }
 
-int soak(int n, double duration_s, const std::string& work) {
-  const std::string scenario = write_scenario(work, n, duration_s, 154);
+int soak(int n, double duration_s, double step_s, const std::string& work) {
+  const std::string scenario = write_scenario(work, n, duration_s, 154, step_s);
   const std::string out = work + "/soak";
+  const auto steps = static_cast<long long>(std::llround(duration_s / step_s));
   std::cout << "deployment_bench --soak: " << n << " satellites, " << duration_s
-            << " s simulated (dt = 1 s), recorder on, shm\n";
+            << " s simulated (dt = " << step_s << " s, " << steps << " steps), recorder on, shm\n";
   const pid_t pid = start_run(scenario, out, {"--domain", "154"});
   const auto t0 = Clock::now();
   std::vector<std::pair<double, std::map<std::string, long>>> samples;
@@ -269,6 +275,13 @@ int soak(int n, double duration_s, const std::string& work) {
     if (!rss.empty()) samples.emplace_back(std::chrono::duration<double>(Clock::now() - t0).count(), rss);
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  {
+    std::ofstream csv(work + "/soak-rss.csv");
+    csv << "wall_s,process,rss_mb\n";
+    for (const auto& [t, rss] : samples) {
+      for (const auto& [name, kib] : rss) csv << t << "," << name << "," << kib / 1024.0 << "\n";
+    }
+  }
   const RunResult r = read_result(out);
   if (!r.ok || samples.size() < 4) {
     std::cerr << "deployment_bench: soak run failed\n" << read_file(out + ".log");
@@ -293,7 +306,7 @@ int soak(int n, double duration_s, const std::string& work) {
   // The recorder's own count of satellite states against what the run must have produced.
   const std::string rec = read_file(out + "/logs/recorder.log");
   std::smatch m;
-  const auto expected = static_cast<long long>(n) * (static_cast<long long>(duration_s) + 1);
+  const auto expected = static_cast<long long>(n) * (steps + 1);
   long long recorded = -1;
   if (std::regex_search(rec, m, std::regex(R"(cs/satellite_state: (\d+))")))
     recorded = std::stoll(m[1].str());
@@ -307,17 +320,20 @@ int soak(int n, double duration_s, const std::string& work) {
 int main(int argc, char** argv) {
   CLI::App app{"deployment_bench: transports and DDS Security against shm; --soak: a long recorded run"};
   int n = 0;
-  double duration = 0;
+  double duration = 0, step_s = 1;
   bool soak_mode = false, restart_mode = false;
   std::string work = "/tmp/cs-deployment-bench";
   app.add_option("--satellites", n, "satellites (default 8; 64 with --soak)");
   app.add_option("--duration", duration, "simulated seconds (default 3000; 86400 with --soak)");
   app.add_flag("--soak", soak_mode, "one long recorded run: memory growth and exact sample counts");
+  app.add_option("--step", step_s, "--soak: the scenario's step_s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_flag("--restart", restart_mode,
                "--restart-on-failure: journal cost, and a satellite killed and restarted");
   app.add_option("--work-dir", work, "where the runs go")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (restart_mode) return restart_cost(n > 0 ? n : 8, duration > 0 ? duration : 20000, work);
-  if (soak_mode) return soak(n > 0 ? n : 64, duration > 0 ? duration : 86400, work);
+  if (soak_mode) return soak(n > 0 ? n : 64, duration > 0 ? duration : 86400, step_s, work);
   return compare_transports(n > 0 ? n : 8, duration > 0 ? duration : 3000, work);
 }

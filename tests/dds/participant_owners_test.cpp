@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dds/topic_names.h"
+
 namespace cs::dds {
 namespace {
 
@@ -14,6 +16,14 @@ GuidPrefix_t prefix(std::uint8_t n) {
   GuidPrefix_t p;
   p.value[11] = n;
   return p;
+}
+
+TEST(ParticipantOwners, SatelliteProcessNames) {
+  EXPECT_TRUE(is_satellite_process(satellite_process_name("sat-001")));
+  EXPECT_EQ(satellite_id_of_process(satellite_process_name("sat-001")), "sat-001");
+  EXPECT_FALSE(is_satellite_process("supervisor"));
+  EXPECT_FALSE(is_satellite_process("satellites"));
+  EXPECT_FALSE(is_satellite_process("environment/satellite/a"));
 }
 
 TEST(ParticipantOwners, NamesCarryTheGeneration) {

@@ -3,7 +3,7 @@
 // run; the launcher restarts each from its checkpoint journal, the run completes, and the state digest
 // equals that of the same scenario run without any kill. The recording holds every state of every
 // satellite (the repeats of the restarted ones counted, not gaps). The run is on transport local (what a run
-// with restarts on shm uses, scenario.h transport_with_restarts). DDS domains 125-126.
+// with restarts on shm uses, scenario.h effective_transport). DDS domains 125-126.
 #include <signal.h>
 
 #include <filesystem>

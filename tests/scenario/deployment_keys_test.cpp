@@ -97,6 +97,19 @@ TEST(DeploymentKeys, RestartOnFailureKeys) {
   EXPECT_EQ(e.key(), "run.max_restarts_per_satellite");
 }
 
+// shm alone is not enough for security or restarts (Fast DDS 2.9.1, scenario.h): those take local; any
+// other transport is kept as chosen.
+TEST(DeploymentKeys, EffectiveTransport) {
+  EXPECT_EQ(effective_transport(Transport::kShm, false, false), Transport::kShm);
+  EXPECT_EQ(effective_transport(Transport::kShm, true, false), Transport::kLocal);
+  EXPECT_EQ(effective_transport(Transport::kShm, false, true), Transport::kLocal);
+  EXPECT_EQ(effective_transport(Transport::kShm, true, true), Transport::kLocal);
+  for (Transport t : {Transport::kUdpLocalhost, Transport::kUdp, Transport::kLocal, Transport::kLan,
+                      Transport::kDiscoveryServer}) {
+    EXPECT_EQ(effective_transport(t, true, true), t);
+  }
+}
+
 TEST(HostPlan, PlacesEveryProcess) {
   const Scenario sc = load_scenario_text(kHead, "s.yaml");
   const HostPlan p = load_host_plan_text(
