@@ -28,9 +28,9 @@ inline std::string satellite_process_name(const std::string& sat_id) { return "s
 inline bool is_satellite_process(const std::string& process_name) {
   return process_name.rfind(satellite_process_name(""), 0) == 0;
 }
-// The satellite id of a satellite process's name ("satellite/sat-001" -> "sat-001").
+// The satellite id of a satellite process's name ("satellite/sat-001" -> "sat-001"; "" for any other name).
 inline std::string satellite_id_of_process(const std::string& process_name) {
-  return process_name.substr(satellite_process_name("").size());
+  return is_satellite_process(process_name) ? process_name.substr(satellite_process_name("").size()) : "";
 }
 
 }  // namespace cs::dds

@@ -22,6 +22,7 @@ TEST(ParticipantOwners, SatelliteProcessNames) {
   EXPECT_TRUE(is_satellite_process(satellite_process_name("sat-001")));
   EXPECT_EQ(satellite_id_of_process(satellite_process_name("sat-001")), "sat-001");
   EXPECT_FALSE(is_satellite_process("supervisor"));
+  EXPECT_EQ(satellite_id_of_process("sup"), "");
   EXPECT_FALSE(is_satellite_process("satellites"));
   EXPECT_FALSE(is_satellite_process("environment/satellite/a"));
 }
