@@ -35,7 +35,8 @@ fdds::DataWriterQos stream_writer_qos() {
   q.resource_limits().max_samples_per_instance = kStreamDepth;
   q.resource_limits().max_samples = 16 * kStreamDepth;
   q.resource_limits().allocated_samples = 16;
-  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 20000000);
+  q.reliable_writer_qos().times.heartbeatPeriod =
+      eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(kStreamHeartbeatPeriod.count() * 1000000));
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   no_data_sharing(q);
   return q;
@@ -72,7 +73,7 @@ fdds::DataWriterQos latched_writer_qos(bool keep_all) {
   q.resource_limits().allocated_samples = 4;
   // A reader matched after a sample was written learns of it at the writer's next heartbeat, and a writer
   // waiting for acknowledgements before it leaves hears them after one: Fast DDS's default 3 s period made
-  // start-up and shut-down take 3 s at random. 100 ms here (the streams beat every 20 ms).
+  // start-up and shut-down take 3 s at random. 100 ms here.
   q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
   no_data_sharing(q);

@@ -2,6 +2,11 @@
 //  - stream: per-step data, reliable, transient-local, deep keep-last writer history, keep-all readers.
 //  - latched: transient-local, reliable: late joiners get what was published (grants, model, status).
 #pragma once
+#include <algorithm>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
@@ -10,12 +15,32 @@ namespace cs::dds {
 // Samples a stream writer keeps for repairs per instance (steps a reader may lag behind and still be
 // repaired).
 inline constexpr int kStreamDepth = 1000;
+// How often a stream writer announces what it holds (RTPS heartbeat) while samples are unacknowledged; its
+// readers answer each one (ACKNACK). Every sample is pushed when written, so the heartbeat only paces the
+// repair of a sample lost on a full shared-memory port and the acknowledgements a writer waits for before it
+// leaves. 20 ms made heartbeats and acknowledgements 75–85 % of all the messages of a 64-satellite run
+// (docs/benchmark.md "Scale"); the ports and the recorder's lead below are sized so that nothing is lost.
+inline constexpr std::chrono::milliseconds kStreamHeartbeatPeriod{200};
+
+// The recorder's shared-memory port: messages it queues before a sender must drop the sample and repair it
+// at its next heartbeat (Fast DDS's default is 512). It hears every writer of the run.
+inline constexpr std::uint32_t kRecorderPortQueueCapacity = 65536;
+// Messages the recorder is sent per satellite and step, with a margin: state, environment sample, ADCS
+// telemetry, and formation traffic or events now and then.
+inline constexpr int kRecorderMessagesPerSatelliteStep = 4;
+inline constexpr int kRecorderMaxLeadSteps = 200;
+inline constexpr int kRecorderMinLeadSteps = 8;
 // With a recorder, the supervisor grants windows of this many steps and opens the next one only while the
-// recorder holds a step at most this far behind, so no stream writer ever drops a sample the recorder has not
-// acknowledged (the lag stays below 2 * kRecorderLeadSteps < kStreamDepth). The recorder confirms its step
-// every kRecorderLeadSteps / 4 steps.
-inline constexpr int kRecorderLeadSteps = 200;
-static_assert(2 * kRecorderLeadSteps < kStreamDepth, "the recorder's lead must fit the writers' history");
+// recorder holds a step at most this far behind: the recorder is never more than 2 leads behind, so what it
+// has not read (2 × lead × messages per step) fills at most half its port, and no stream writer ever drops a
+// sample the recorder has not acknowledged (2 × lead < kStreamDepth). A fixed 200 steps overflowed the port
+// at 64 satellites after 20–30 steps of backlog, and every overflow cost a repair round and a stall.
+inline int recorder_lead_steps(std::size_t satellites) {
+  const auto n = static_cast<long>(std::max<std::size_t>(satellites, 1));
+  const long by_port = static_cast<long>(kRecorderPortQueueCapacity) / (2 * 2 * kRecorderMessagesPerSatelliteStep * n);
+  return static_cast<int>(std::clamp<long>(by_port, kRecorderMinLeadSteps, kRecorderMaxLeadSteps));
+}
+static_assert(2 * kRecorderMaxLeadSteps < kStreamDepth, "the recorder's lead must fit the writers' history");
 
 eprosima::fastdds::dds::DataWriterQos stream_writer_qos();
 eprosima::fastdds::dds::DataReaderQos stream_reader_qos(int max_instances);

@@ -61,6 +61,7 @@ ServiceNode::ServiceNode(const Scenario& sc, ProcessIdentity who)
   opts.transport = sc.run.transport;
   opts.name = participant_name(name_, run_id_, who.generation);
   opts.participant_id = who.participant_id;
+  opts.shm_port_queue_capacity = who.shm_port_queue_capacity;
   set_security(opts, sc, name_);
   opts.expected_participants = expected_participants(sc.satellites.size());
   // A restarted satellite (participant id from the top of the range) probes every id: two restarted ones

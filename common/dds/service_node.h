@@ -41,6 +41,7 @@ struct ProcessIdentity {
   std::string scenario_digest;
   int generation = 0;       // 0, or N for the N-th restart of a satellite (participant_owners.h)
   int participant_id = -1;  // ParticipantOptions::participant_id
+  std::uint32_t shm_port_queue_capacity = 0;  // ParticipantOptions::shm_port_queue_capacity
 };
 
 class ServiceNode : public fdds::DomainParticipantListener {

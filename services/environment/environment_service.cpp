@@ -32,13 +32,18 @@ using Clock = std::chrono::steady_clock;
 // Matches, grants and signals wake the environment at once (its samples go out from its reader's listener);
 // besides, it looks again this often.
 constexpr std::chrono::milliseconds kPoll{1000};
+// Every satellite's state of a step reaches the environment at about the same time, with the
+// acknowledgements of its sample writers: at 256 satellites several hundred messages at once, more than
+// Fast DDS's default shared-memory port of 512 holds without a sender dropping one and repairing it.
+constexpr std::uint32_t kPortQueueCapacity = 8192;
 
 class EnvironmentService : public fdds::DataReaderListener {
  public:
   EnvironmentService(const Scenario& sc, const EnvironmentServiceOptions& o)
       : sc_(sc),
         models_(sc.environment),
-        node_(sc, {"environment", constellation::ROLE_ENVIRONMENT, o.run_id, o.scenario_digest}) {
+        node_(sc, {"environment", constellation::ROLE_ENVIRONMENT, o.run_id, o.scenario_digest, 0, -1,
+                   kPortQueueCapacity}) {
     auto& d = node_.dds();
     model_writer_ = d.writer(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
                              dds::latched_writer_qos(false));

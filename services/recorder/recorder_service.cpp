@@ -29,10 +29,6 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
-// Messages the tap's shared-memory port queues. The tap hears every writer of the run, several samples per
-// satellite and step, and a full port makes the sender drop and repair (run_participant.h): its port takes
-// 16 times Fast DDS's default of 512.
-constexpr std::uint32_t kTapPortQueueCapacity = 8192;
 // After the end of the run the others flush their writers (ServiceNode waits up to 2 s for acknowledgements)
 // and leave; the recorder records what they send last for this long at most — the lease duration, after
 // which a peer that has not left counts as gone anyway.
@@ -41,7 +37,7 @@ constexpr std::chrono::seconds kDrainAfterRunEnd{10};
 // waits to match every writer (it creates readers for the writers it discovers) and while the others leave.
 constexpr std::chrono::milliseconds kPoll{250};
 constexpr std::chrono::milliseconds kShortPoll{100};
-// It confirms the step it holds (the supervisor's back-pressure) every kRecorderLeadSteps / 4 steps, and at
+// It confirms the step it holds (the supervisor's back-pressure) every recorder_lead_steps(N) / 4 steps, and at
 // least this often while it advances.
 constexpr std::chrono::milliseconds kProgressPeriod{200};
 
@@ -84,7 +80,7 @@ class RecorderService {
     so.chunk_max_wall_s = sc.recording.chunk_max_wall_s;
     for (const auto& s : sc.satellites) so.satellites.push_back(s.id);
     so.state_topic = dds::kSatelliteStateTopic;
-    so.notify_every_steps = dds::kRecorderLeadSteps / 4;
+    so.notify_every_steps = static_cast<std::uint64_t>(dds::recorder_lead_steps(sc.satellites.size()) / 4);
     if (sc.formation) {
       // formation_period_steps (formation/formation_commander.h), without linking the controller here.
       const auto n = static_cast<std::uint64_t>(
@@ -110,7 +106,7 @@ class RecorderService {
     po.name = dds::participant_name("recorder-tap", o.run_id);
     dds::set_security(po, sc, "recorder");
     po.expected_participants = dds::expected_participants(sc.satellites.size());
-    po.shm_port_queue_capacity = kTapPortQueueCapacity;
+    po.shm_port_queue_capacity = dds::kRecorderPortQueueCapacity;  // it hears every writer of the run
     po.discover_every_endpoint = true;  // it learns the topics from the writers it discovers
     std::set<std::string> run_processes = expected_;
     run_processes.insert("recorder");
@@ -163,7 +159,7 @@ class RecorderService {
         }
       }
       const std::uint64_t held = sink_->held_state_step();
-      const bool advanced = reported == UINT64_MAX || held >= reported + dds::kRecorderLeadSteps / 4;
+      const bool advanced = reported == UINT64_MAX || held >= reported + sink_->notify_every_steps();
       if (ready && held != reported &&
           (advanced || held == sc_.steps() || Clock::now() - last_report > kProgressPeriod)) {
         publish_progress(constellation::PROC_RUNNING, held, "");

@@ -9,7 +9,9 @@ namespace cs {
 
 RecordingSink::RecordingSink(RecordingSinkOptions o) : o_(std::move(o)) {
   writer_ = std::make_unique<recording::McapWriter>(o_.path, o_.mcap);
-  for (const auto& s : o_.satellites) last_state_step_[s] = -1;
+  for (const auto& s : o_.satellites) {
+    if (last_state_step_.emplace(s, -1).second) held_through_.insert(-1);
+  }
 }
 
 int RecordingSink::add_topic(const TappedTopic& t) {
@@ -65,19 +67,24 @@ std::uint64_t RecordingSink::inspect(Channel& c, const std::vector<std::uint8_t>
 
 void RecordingSink::track(const Channel& c, const std::string& instance, std::uint64_t step) {
   std::int64_t* last = nullptr;
+  bool new_stream = false;
+  std::int64_t stride = 1;
   if (c.is_state) {
     auto it = last_state_step_.find(instance);
     if (it == last_state_step_.end()) return;  // not a satellite of this run
     last = &it->second;
   } else {
-    last = &last_stream_step_.emplace(c.topic + " [" + instance + "]", -1).first->second;
+    const std::string key = c.topic + " [" + instance + "]";
+    const auto [it, inserted] = last_stream_step_.emplace(key, -1);
+    last = &it->second;
+    new_stream = inserted;
+    if (const auto st = o_.stride_steps.find(c.topic); st != o_.stride_steps.end())
+      stride = static_cast<std::int64_t>(st->second);
   }
-  std::int64_t stride = 1;
-  if (const auto it = o_.stride_steps.find(c.topic); it != o_.stride_steps.end() && !c.is_state) {
-    stride = static_cast<std::int64_t>(it->second);
-    stream_stride_[c.topic + " [" + instance + "]"] = stride;
-  }
-  const std::int64_t expected = *last < 0 ? 0 : *last + stride;
+  // What the stream holds through: a state its step, another stream's sample of step k its steps up to
+  // k + stride − 1 (held_locked).
+  auto held_through = [&](std::int64_t k) { return c.is_state ? k : k + stride; };
+  const std::int64_t expected = *last < 0 ? 0 : *last + (c.is_state ? 1 : stride);
   if (*last >= 0 && static_cast<std::int64_t>(step) <= *last) {
     ++repeated_samples_;  // a restarted satellite sends the steps since its checkpoint again
     return;
@@ -86,7 +93,9 @@ void RecordingSink::track(const Channel& c, const std::string& instance, std::ui
     error_ = "recording gap: " + c.topic + " [" + instance + "] went from step " + std::to_string(*last) +
              " to " + std::to_string(step);
   }
+  if (!new_stream) held_through_.erase(held_through_.find(held_through(*last)));
   *last = static_cast<std::int64_t>(step);
+  held_through_.insert(held_through(*last));
 }
 
 bool RecordingSink::add_sample(int channel, const std::vector<std::uint8_t>& bytes, bool from_run) {
@@ -124,14 +133,7 @@ bool RecordingSink::add_sample(int channel, const std::vector<std::uint8_t>& byt
 }
 
 std::int64_t RecordingSink::held_locked() const {
-  std::int64_t lo = INT64_MAX;
-  for (const auto& [s, k] : last_state_step_) lo = std::min(lo, k);
-  for (const auto& [s, k] : last_stream_step_) {
-    // A stream sample of step k holds its steps up to k + stride − 1 (1 for per-step topics).
-    const auto st = stream_stride_.find(s);
-    lo = std::min(lo, k + (st == stream_stride_.end() ? 1 : st->second));
-  }
-  return lo == INT64_MAX ? -1 : lo;
+  return held_through_.empty() ? -1 : *held_through_.begin();
 }
 
 void RecordingSink::add_loss(int channel, int count) {

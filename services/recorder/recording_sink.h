@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <set>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -43,6 +44,7 @@ class RecordingSink {
   // Any thread. True when the held state step advanced by notify_every_steps (or reached the end) with it.
   // from_run false (a writer outside the run, an impostor): written, but not part of the gap checks.
   bool add_sample(int channel, const std::vector<std::uint8_t>& bytes, bool from_run = true);
+  std::uint64_t notify_every_steps() const { return o_.notify_every_steps; }
   std::uint64_t foreign_samples() const { return foreign_samples_; }
   // Samples of steps already held (a restarted satellite's steps since its checkpoint): recorded, not gaps.
   std::uint64_t repeated_samples() const { return repeated_samples_; }
@@ -88,7 +90,9 @@ class RecordingSink {
   std::vector<Channel> channels_;
   std::map<std::string, std::int64_t> last_state_step_;   // satellite -> last state step (-1 none)
   std::map<std::string, std::int64_t> last_stream_step_;  // "topic [key]" -> last step of other streams
-  std::map<std::string, std::int64_t> stream_stride_;     // strided streams (stride_steps) by stream key
+  // The step each tracked stream holds through (a state: its last step; another stream: its last step +
+  // stride − 1 + 1), all of them: the held step is the smallest, found in O(log N) per sample.
+  std::multiset<std::int64_t> held_through_;
   std::uint64_t latest_time_ns_ = 0;
   std::atomic<std::uint64_t> foreign_samples_{0};  // from writers outside the run
   std::atomic<std::uint64_t> repeated_samples_{0};

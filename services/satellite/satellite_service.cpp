@@ -42,9 +42,10 @@ using constellation::ProcessPhase;
 // The longest one wait on the WaitSet blocks: data, grants, matching and signals wake it at once; this bounds
 // how late the clock-driven checks (deadline, reports, peers lost) run when nothing arrives.
 constexpr std::chrono::milliseconds kWaitSlice{1000};
-// Progress (ProcessStatus RUNNING) a few times per wall second: the supervisor's and the tools' view of the
-// run's pace, without a status sample per step.
-constexpr std::chrono::milliseconds kProgressPeriod{200};
+// Progress (ProcessStatus RUNNING) once a wall second: the launcher's progress line and the tools' view of the
+// run's pace. Each status goes to four readers and costs a heartbeat and an acknowledgement per reader; five
+// a second were a tenth of a 64-satellite run's messages (docs/benchmark.md "Scale").
+constexpr std::chrono::milliseconds kProgressPeriod{1000};
 // A step held this long is reported with what it waits for (a peer down, or a bug).
 constexpr std::chrono::seconds kStallReport{10};
 

@@ -39,7 +39,7 @@ using Clock = std::chrono::steady_clock;
 // that with a margin and still ends a run whose satellite never came back within a minute.
 constexpr std::chrono::seconds kRestartGrace{60};
 // The run ends only once the recorder holds the last step of every satellite. When the satellites finish it
-// is at most 2 * kRecorderLeadSteps steps behind (qos_profiles.h), which it writes in well under a second;
+// is at most 2 * recorder_lead_steps(N) steps behind (qos_profiles.h), which it writes in well under a second;
 // 60 s, as for a restart, bounds a recorder that stalled without failing.
 constexpr std::chrono::seconds kRecorderConfirmDeadline{60};
 // The recorder closes its file once the others have left: it records what they send last for up to 10 s
@@ -110,13 +110,14 @@ class SupervisorService {
     const bool paced = sc_.run.realtime_factor > 0;
     const bool recording = expected_.count("recorder") > 0;
     std::uint64_t window = paced ? static_cast<std::uint64_t>(std::max(1, sc_.run.grant_window_steps)) : K;
-    if (recording) window = std::min<std::uint64_t>(window, dds::kRecorderLeadSteps);
+    const auto lead = static_cast<std::uint64_t>(dds::recorder_lead_steps(sc_.satellites.size()));
+    if (recording) window = std::min<std::uint64_t>(window, lead);
     // Back-pressure from the recorder: the next window opens only while the recorder keeps up.
     auto recorder_keeps_up = [&](std::uint64_t first) {
       if (!recording) return true;
       auto it = status_.find("recorder");
       const std::uint64_t held = it == status_.end() ? 0 : it->second.step();
-      return first <= held + dds::kRecorderLeadSteps;
+      return first <= held + lead;
     };
     std::uint64_t next_first = 0;
     auto release_time = [&](std::uint64_t first) {

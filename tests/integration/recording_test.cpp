@@ -76,8 +76,8 @@ TEST(Recording, CountsAreExactFor16SatellitesOverOneOrbit) {
   EXPECT_EQ(c.per_topic.at(dds::kEnvironmentSampleTopic), n * k);     // one per integrated step
   EXPECT_EQ(c.per_topic.at(dds::kEnvironmentModelTopic), 1u);
   EXPECT_EQ(c.per_topic.at(dds::kEventTopic), 0u);
-  // Grant windows of kRecorderLeadSteps, then the end of the run.
-  const std::uint64_t w = dds::kRecorderLeadSteps;
+  // Grant windows of the recorder's lead, then the end of the run.
+  const auto w = static_cast<std::uint64_t>(dds::recorder_lead_steps(n));
   EXPECT_EQ(c.per_topic.at(dds::kRunControlTopic), (k + w - 1) / w + 1);
   for (const auto& [sat, last] : contiguous_prefixes(c)) EXPECT_EQ(last, k) << sat;
   EXPECT_EQ(c.state_steps.size(), n);
