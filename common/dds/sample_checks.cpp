@@ -69,7 +69,7 @@ std::string wrong_sender(const std::string& sender, const std::string& owner) {
 
 std::string StepSequence::accept(std::uint64_t step) {
   if (step != next_) return "step " + std::to_string(step) + ", expected " + std::to_string(next_);
-  ++next_;
+  next_ += stride_;
   return "";
 }
 

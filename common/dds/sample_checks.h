@@ -21,14 +21,16 @@ std::string non_finite_field(const constellation::AttitudeCommand& s);
 // The sender (a process name of the run, "" when foreign) must be `owner`.
 std::string wrong_sender(const std::string& sender, const std::string& owner);
 
-// A per-key stream of steps that must arrive exactly in order (0, 1, 2, ...): "" and advances when `step` is
-// the next, else "step N, expected M" (a replay, a duplicate or a skip).
+// A per-key stream of steps that must arrive exactly in order (0, s, 2s, ... for a stride s, 1 by default):
+// "" and advances when `step` is the next, else "step N, expected M" (a replay, a duplicate or a skip).
 class StepSequence {
  public:
+  explicit StepSequence(std::uint64_t stride = 1) : stride_(stride < 1 ? 1 : stride) {}
   std::string accept(std::uint64_t step);
   std::uint64_t next() const { return next_; }
 
  private:
+  std::uint64_t stride_;
   std::uint64_t next_ = 0;
 };
 

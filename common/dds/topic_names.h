@@ -6,6 +6,10 @@ namespace cs::dds {
 
 inline constexpr const char* kRunControlTopic = "cs/run_control";
 inline constexpr const char* kSatelliteStateTopic = "cs/satellite_state";
+// A satellite's state of the first step of each environment window (run.environment_window_steps): what the
+// environment answers with the window's samples. The same type as the state stream, which the environment
+// does not read (docs/architecture.md "Topics").
+inline constexpr const char* kEnvironmentRequestTopic = "cs/environment_request";
 inline constexpr const char* kEnvironmentModelTopic = "cs/environment_model";
 inline constexpr const char* kEnvironmentSampleTopic = "cs/environment_sample";
 inline constexpr const char* kProcessStatusTopic = "cs/process_status";

@@ -95,6 +95,12 @@ struct RunOptions {
   std::string security_dir;  // the run's PKI folder, made by the launcher (--security-dir; never in a file)
   double realtime_factor = 0;   // 0: batch (as fast as possible); X: X times real time
   int grant_window_steps = 10;  // window of steps per grant in paced mode
+  // Windowed environment sampling (docs/architecture.md "Coupling"): the environment answers a satellite's
+  // state of step k = m·W with the samples of steps k .. k+W−1 at once, evaluated along that satellite's
+  // predicted trajectory — one exchange per W steps instead of one per step. 1: a sample per step from the
+  // state of that step.
+  int environment_window_steps = 10;
+  static constexpr int kMaxEnvironmentWindowSteps = 100;
   // Restart on failure: the launcher restarts a satellite that died (signal or non-zero exit) from its
   // checkpoint journal (docs/deployment.md "Restart on failure"); every satellite then journals its step
   // inputs and marks a checkpoint every checkpoint_every_steps steps (at most kMaxCheckpointSteps: the steps

@@ -339,7 +339,8 @@ class Loader {
 
   void read_run(const Value& v) {
     const Map m = v.map({"domain_id", "transport", "interface", "discovery_server", "shared_memory",
-                         "realtime", "grant_window_steps", "seed", "debug_publish_jitter_us",
+                         "realtime", "grant_window_steps", "environment_window_steps", "seed",
+                         "debug_publish_jitter_us",
                          "restart_on_failure", "checkpoint_every_steps", "max_restarts_per_satellite"});
     RunOptions& r = sc_.run;
     if (const auto x = m.get("domain_id")) r.domain_id = static_cast<int>(x->integer(0, 232));
@@ -359,6 +360,9 @@ class Loader {
     if (const auto x = m.get("realtime")) r.realtime_factor = x->number(Range::at_least(0));
     if (const auto x = m.get("grant_window_steps")) {
       r.grant_window_steps = static_cast<int>(x->integer(1, std::numeric_limits<int>::max()));
+    }
+    if (const auto x = m.get("environment_window_steps")) {
+      r.environment_window_steps = static_cast<int>(x->integer(1, RunOptions::kMaxEnvironmentWindowSteps));
     }
     if (const auto x = m.get("seed")) r.seed = x->unsigned_integer();
     if (const auto x = m.get("restart_on_failure")) r.restart_on_failure = x->boolean();

@@ -61,13 +61,14 @@ const std::vector<PolicyRow>& policy() {
        Scope::kRun,
        {kProcessStatusTopic, kEventTopic, kEnvironmentModelTopic}},
       {Kind::kEnvironment, Dir::kPublish, Scope::kEverySatellite, {kEnvironmentSampleTopic}},
-      {Kind::kEnvironment, Dir::kSubscribe, Scope::kRun, {kRunControlTopic, kSatelliteStateTopic}},
+      {Kind::kEnvironment, Dir::kSubscribe, Scope::kRun, {kRunControlTopic, kEnvironmentRequestTopic}},
       // satellite (satellite_service.cpp, formation_link.cpp: chief and deputy topics, since a role does not
       // know the formation): its own environment samples only in its own partition.
       {Kind::kSatellite,
        Dir::kPublish,
        Scope::kRun,
-       {kProcessStatusTopic, kEventTopic, kSatelliteStateTopic, kAdcsTelemetryTopic, kRelativeStateTopic,
+       {kProcessStatusTopic, kEventTopic, kSatelliteStateTopic, kEnvironmentRequestTopic, kAdcsTelemetryTopic,
+        kRelativeStateTopic,
         kAttitudeCommandTopic, kFormationTelemetryTopic}},
       {Kind::kSatellite,
        Dir::kSubscribe,
@@ -82,7 +83,8 @@ const std::vector<PolicyRow>& policy() {
       {Kind::kRecorder,
        Dir::kSubscribe,
        Scope::kRunAndSatelliteTap,
-       {kRunControlTopic, kSatelliteStateTopic, kEnvironmentModelTopic, kEnvironmentSampleTopic,
+       {kRunControlTopic, kSatelliteStateTopic, kEnvironmentRequestTopic, kEnvironmentModelTopic,
+        kEnvironmentSampleTopic,
         kProcessStatusTopic, kEventTopic, kRelativeStateTopic, kAttitudeCommandTopic, kFailureRequestTopic,
         kFailureDecisionTopic, kAdcsTelemetryTopic, kFormationTelemetryTopic}},
       // launcher: the progress reader of `constellation run` (run_command.cpp).

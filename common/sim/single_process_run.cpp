@@ -8,6 +8,7 @@
 
 #include "digest/state_digest.h"
 #include "models/environment_models.h"
+#include "models/windowed_sampling.h"
 #include "sim/satellite_node.h"
 
 namespace cs {
@@ -71,7 +72,18 @@ SingleProcessResult run_single_process(const Scenario& sc, CouplingMode mode, co
   for (std::size_t i = 0; i < nodes.size(); ++i)
     if (observe) observe(0, sc.satellites[i].id, nodes[i]->model().state());
   for (std::uint64_t k = 0; k < K; ++k) {
-    if (mode == CouplingMode::kLockStep || sc.formation) {
+    if (mode == CouplingMode::kLockStep) {
+      // What the environment service answers (docs/architecture.md "Coupling"): at the first step of each
+      // window, the samples of the window along the satellite's predicted trajectory.
+      const int w = sc.run.environment_window_steps;
+      if (starts_window(k, w)) {
+        for (auto& n : nodes) {
+          const auto samples =
+              sample_window(env, n->model().state(), n->model().t_s(), sc.step_s, window_length(k, w, K));
+          for (std::size_t j = 0; j < samples.size(); ++j) n->push_environment_sample(k + j, samples[j]);
+        }
+      }
+    } else if (sc.formation) {
       for (auto& n : nodes) n->push_environment_sample(k, env.sample(n->model().state(), n->model().t_s()));
     }
     for (std::size_t i = 0; i < nodes.size(); ++i)

@@ -20,6 +20,7 @@
 #include "dds/service_timing.h"
 #include "dds/topic_names.h"
 #include "models/environment_models.h"
+#include "models/windowed_sampling.h"
 #include "process/exit_codes.h"
 #include "process/shutdown_signal.h"
 
@@ -44,6 +45,7 @@ class EnvironmentService : public fdds::DataReaderListener {
         models_(sc.environment),
         node_(sc, {"environment", constellation::ROLE_ENVIRONMENT, o.run_id, o.scenario_digest, 0, -1,
                    kPortQueueCapacity}) {
+    window_ = static_cast<std::uint64_t>(sc.run.environment_window_steps);
     auto& d = node_.dds();
     model_writer_ = d.writer(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
                              dds::latched_writer_qos(false));
@@ -53,7 +55,7 @@ class EnvironmentService : public fdds::DataReaderListener {
           d.writer(sample_topic, dds::stream_writer_qos(), dds::satellite_partition(o.run_id, s.id));
     }
     const int n = static_cast<int>(sc.satellites.size());
-    state_reader_ = d.reader(d.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic),
+    state_reader_ = d.reader(d.topic<constellation::SatelliteStatePubSubType>(dds::kEnvironmentRequestTopic),
                              dds::stream_reader_qos(n), "", this);
     waitset_.attach_condition(node_.wake());
     rc_cond_ = &node_.run_control_reader()->get_statuscondition();
@@ -78,7 +80,8 @@ class EnvironmentService : public fdds::DataReaderListener {
     node_.trigger_wake();
   }
 
-  // Reader listener: one sample per satellite state received, written at once.
+  // Reader listener: a satellite's request (its state of a window's first step) answered at once with the
+  // window's samples.
   void on_data_available(fdds::DataReader* reader) override {
     std::lock_guard<std::mutex> lock(mutex_);
     constellation::SatelliteState st;
@@ -88,7 +91,7 @@ class EnvironmentService : public fdds::DataReaderListener {
       const std::string sat = st.sat_id().to_string();
       auto it = sample_writers_.find(sat);
       if (it == sample_writers_.end()) {
-        node_.reject_sample(dds::kSatelliteStateTopic, "unknown satellite \"" + sat + "\"", st.step(),
+        node_.reject_sample(dds::kEnvironmentRequestTopic, "unknown satellite \"" + sat + "\"", st.step(),
                             st.t_s());
         continue;
       }
@@ -99,21 +102,29 @@ class EnvironmentService : public fdds::DataReaderListener {
       if (why.empty()) why = dds::non_finite_field(st);
       // A restarted satellite sends its states since its checkpoint again: answered already (its reader has
       // the samples from this writer's history).
-      if (why.empty() && st.step() < steps_[sat].next() && node_.restarted(from)) continue;
-      if (why.empty()) why = steps_[sat].accept(st.step());  // advances only for a sample that is used
+      dds::StepSequence& seq = steps_.try_emplace(sat, window_).first->second;
+      if (why.empty() && st.step() < seq.next() && node_.restarted(from)) continue;
+      if (why.empty()) why = seq.accept(st.step());  // advances only for a sample that is used
       if (!why.empty()) {
-        node_.reject_sample(dds::kSatelliteStateTopic, sat + ": " + why, st.step(), st.t_s());
+        node_.reject_sample(dds::kEnvironmentRequestTopic, sat + ": " + why, st.step(), st.t_s());
         continue;
       }
       if (st.step() >= sc_.steps()) continue;  // the final state needs no sample
-      StateVector s{dds::to_vec3(st.r_eci_m()), dds::to_vec3(st.v_eci_m_s())};
-      const EnvironmentSampleData data = models_.sample(s, st.t_s());
+      // The state of a window's first step is answered with the samples of the whole window, along the
+      // satellite's predicted trajectory (docs/architecture.md "Coupling").
+      const int w = sc_.run.environment_window_steps;
+      const StateVector s{dds::to_vec3(st.r_eci_m()), dds::to_vec3(st.v_eci_m_s())};
+      const auto samples =
+          sample_window(models_, s, st.t_s(), sc_.step_s, window_length(st.step(), w, sc_.steps()));
       sample_msg_.sat_id(st.sat_id());
-      sample_msg_.step(st.step());
-      sample_msg_.t_s(st.t_s());
-      dds::fill_sample(data, &sample_msg_);
-      it->second->write(&sample_msg_);
-      ++samples_written_;
+      for (std::size_t j = 0; j < samples.size(); ++j) {
+        const std::uint64_t k = st.step() + j;
+        sample_msg_.step(k);
+        sample_msg_.t_s(j == 0 ? st.t_s() : static_cast<double>(k) * sc_.step_s);
+        dds::fill_sample(samples[j], &sample_msg_);
+        it->second->write(&sample_msg_);
+        ++samples_written_;
+      }
     }
   }
 
@@ -182,7 +193,8 @@ class EnvironmentService : public fdds::DataReaderListener {
   dds::ServiceNode node_;
   fdds::DataWriter* model_writer_ = nullptr;
   std::map<std::string, fdds::DataWriter*> sample_writers_;
-  std::map<std::string, dds::StepSequence> steps_;  // per satellite: the next state expected
+  std::uint64_t window_ = 1;                         // run.environment_window_steps
+  std::map<std::string, dds::StepSequence> steps_;  // per satellite: the next request expected (every window_)
   fdds::DataReader* state_reader_ = nullptr;
   fdds::WaitSet waitset_;
   fdds::StatusCondition* rc_cond_ = nullptr;

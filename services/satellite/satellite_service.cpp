@@ -30,6 +30,7 @@
 #include "process/exit_codes.h"
 #include "process/shutdown_signal.h"
 #include "sim/satellite_node.h"
+#include "models/windowed_sampling.h"
 #include "sim/step_journal.h"
 
 namespace cs {
@@ -79,8 +80,11 @@ class SatelliteService : public fdds::DataReaderListener {
                 sc.run.seed ^ std::hash<std::string>{}(o.sat_id) ^
                     static_cast<std::uint64_t>(Clock::now().time_since_epoch().count())) {
     auto& d = dds_.dds();
-    state_writer_ = d.writer(d.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic),
-                             dds::stream_writer_qos());
+    auto* state_topic = d.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic);
+    state_writer_ = d.writer(state_topic, dds::stream_writer_qos());
+    request_writer_ =
+        d.writer(d.topic<constellation::SatelliteStatePubSubType>(dds::kEnvironmentRequestTopic),
+                 dds::stream_writer_qos());
     if (spec_.inertia_kg_m2) {
       telemetry_writer_ = d.writer(d.topic<constellation::AdcsTelemetryPubSubType>(dds::kAdcsTelemetryTopic),
                                    dds::stream_writer_qos());
@@ -102,9 +106,11 @@ class SatelliteService : public fdds::DataReaderListener {
     model_cond_->set_enabled_statuses(fdds::StatusMask::data_available()
                                       << fdds::StatusMask::subscription_matched());
     waitset_.attach_condition(*model_cond_);
-    writer_cond_ = &state_writer_->get_statuscondition();
-    writer_cond_->set_enabled_statuses(fdds::StatusMask::publication_matched());
-    waitset_.attach_condition(*writer_cond_);
+    for (fdds::DataWriter* w : {state_writer_, request_writer_}) {
+      fdds::StatusCondition& c = w->get_statuscondition();
+      c.set_enabled_statuses(fdds::StatusMask::publication_matched());
+      waitset_.attach_condition(c);
+    }
     if (fdds::StatusCondition* c = formation_->data_condition()) waitset_.attach_condition(*c);
     for (fdds::DataWriter* w : formation_->writers()) {
       fdds::StatusCondition& c = w->get_statuscondition();
@@ -259,24 +265,28 @@ class SatelliteService : public fdds::DataReaderListener {
     const auto deadline = Clock::now() + dds::kReadinessDeadline;
     auto next_report = Clock::now() + dds::kWaitReportPeriod;
     for (;;) {
-      fdds::PublicationMatchedStatus pm;
+      fdds::PublicationMatchedStatus pm, rm;
       state_writer_->get_publication_matched_status(pm);
+      request_writer_->get_publication_matched_status(rm);
       fdds::SubscriptionMatchedStatus sm;
       sample_reader_->get_subscription_matched_status(sm);
       fdds::SubscriptionMatchedStatus rcm;
       dds_.run_control_reader()->get_subscription_matched_status(rcm);
-      // The states are read by the environment and, when recording, by the recorder: the writer must see
-      // both before state 0 goes out. The streams are transient-local, so a reader matched later would be
+      // The requests are read by the environment and, when recording, by the recorder; the states by the
+      // recorder: each writer must see its readers before step 0 goes out. The streams are transient-local, so a reader matched later would be
       // sent the history, but only as deep as the writer keeps it (kStreamDepth): the start of a run relies
       // on no such repair.
       // A formation chief's state is read by its deputies too, and the formation's own writers and readers
       // must be matched the same way (formation_link.h).
       const int recorders = sc_.recording.enabled ? 1 : 0;
-      const int state_readers = 1 + recorders + formation_->extra_state_readers();
-      if (have_model_ && pm.current_count >= state_readers && sm.current_count >= 1 &&
+      const int state_readers = recorders + formation_->extra_state_readers();
+      const int request_readers = 1 + recorders;
+      if (have_model_ && pm.current_count >= state_readers && rm.current_count >= request_readers &&
+          sm.current_count >= 1 &&
           rcm.current_count >= 1 && formation_->matched(recorders)) {
         // Matching is done: from now on only data and grants wake the loop.
-        waitset_.detach_condition(*writer_cond_);
+        waitset_.detach_condition(state_writer_->get_statuscondition());
+        waitset_.detach_condition(request_writer_->get_statuscondition());
         waitset_.detach_condition(*model_cond_);
         for (fdds::DataWriter* w : formation_->writers()) waitset_.detach_condition(w->get_statuscondition());
         rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available());
@@ -289,7 +299,8 @@ class SatelliteService : public fdds::DataReaderListener {
       if (Clock::now() > next_report) {  // what it waits for, every kWaitReportPeriod
         std::cout << dds_.name() << ": waiting to be matched: environment model "
                   << (have_model_ ? "held" : "missing") << ", state readers " << pm.current_count << " of "
-                  << state_readers << ", sample writers " << sm.current_count << ", grant writers "
+                  << state_readers << ", request readers " << rm.current_count << " of " << request_readers
+                  << ", sample writers " << sm.current_count << ", grant writers "
                   << rcm.current_count << ", formation "
                   << (formation_->matched(recorders) ? "matched" : "not matched") << std::endl;
         next_report = Clock::now() + dds::kWaitReportPeriod;
@@ -314,6 +325,9 @@ class SatelliteService : public fdds::DataReaderListener {
     constellation::SatelliteState state = dds::to_msg(out.state);
     if (!out.resumed) jitter_.inject();
     state_writer_->write(&state);
+    // The first state of each window is the environment's request for the window's samples.
+    if (out.state.step < sc_.steps() && starts_window(out.state.step, sc_.run.environment_window_steps))
+      request_writer_->write(&state);
     if (telemetry_writer_ && out.telemetry) {
       constellation::AdcsTelemetry tm = dds::to_msg(*out.telemetry, out.state);
       telemetry_writer_->write(&tm);
@@ -447,6 +461,7 @@ class SatelliteService : public fdds::DataReaderListener {
   SatelliteNode node_;  // the step; guarded by step_mutex_
   PublishJitter jitter_;
   fdds::DataWriter* state_writer_ = nullptr;
+  fdds::DataWriter* request_writer_ = nullptr;  // the states the environment answers (kEnvironmentRequestTopic)
   fdds::DataWriter* telemetry_writer_ = nullptr;
   fdds::DataReader* sample_reader_ = nullptr;
   fdds::DataReader* model_reader_ = nullptr;
@@ -454,7 +469,6 @@ class SatelliteService : public fdds::DataReaderListener {
   fdds::WaitSet waitset_;
   fdds::StatusCondition* rc_cond_ = nullptr;
   fdds::StatusCondition* model_cond_ = nullptr;
-  fdds::StatusCondition* writer_cond_ = nullptr;
   EnvironmentConfig env_;
   bool have_model_ = false;
   Digest32 final_digest_{};

@@ -41,7 +41,8 @@ struct Rogue {
     o.transport = Transport::kShm;
     o.name = dds::participant_name(process, run_id);
     p = std::make_unique<dds::RunParticipant>(o, run_id);
-    state = p->writer(p->topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic),
+    // States where the environment reads them: its requests (a state of a window's first step).
+    state = p->writer(p->topic<constellation::SatelliteStatePubSubType>(dds::kEnvironmentRequestTopic),
                       dds::stream_writer_qos());
     sample = p->writer(p->topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
                        dds::stream_writer_qos(), dds::satellite_partition(run_id, "alpha"));

@@ -365,6 +365,7 @@ const std::map<std::string, std::string>& type_of_topic() {
   static const std::map<std::string, std::string> m = {
       {dds::kRunControlTopic, "constellation::RunControl"},
       {dds::kSatelliteStateTopic, "constellation::SatelliteState"},
+      {dds::kEnvironmentRequestTopic, "constellation::SatelliteState"},
       {dds::kEnvironmentModelTopic, "constellation::EnvironmentModel"},
       {dds::kEnvironmentSampleTopic, "constellation::EnvironmentSample"},
       {dds::kProcessStatusTopic, "constellation::ProcessStatus"},
@@ -428,7 +429,8 @@ TEST(RolePermissions, EachRoleCanCreateExactlyItsProcessEndpoints) {
   };
   std::set<std::string> all;
   for (const auto& [t, type] : type_of_topic()) all.insert(t);
-  const Expected satellite = {with(node_pub, {kSatelliteStateTopic, kAdcsTelemetryTopic, kRelativeStateTopic,
+  const Expected satellite = {with(node_pub, {kSatelliteStateTopic, kEnvironmentRequestTopic,
+                                              kAdcsTelemetryTopic, kRelativeStateTopic,
                                               kAttitudeCommandTopic, kFormationTelemetryTopic}),
                               with(node_sub, {kEnvironmentModelTopic, kSatelliteStateTopic,
                                               kAttitudeCommandTopic, kRelativeStateTopic})};
@@ -437,7 +439,7 @@ TEST(RolePermissions, EachRoleCanCreateExactlyItsProcessEndpoints) {
        {with(node_pub, {kRunControlTopic, kFailureDecisionTopic}),
         with(node_sub, {kProcessStatusTopic, kFailureRequestTopic})}},
       {kEnvironmentIdentity,
-       {with(node_pub, {kEnvironmentModelTopic}), with(node_sub, {kSatelliteStateTopic})}},
+       {with(node_pub, {kEnvironmentModelTopic}), with(node_sub, {kEnvironmentRequestTopic})}},
       {kRecorderIdentity, {node_pub, all}},
       {kLauncherIdentity, {{}, {kProcessStatusTopic}}},
       {kInjectIdentity, {{kFailureRequestTopic}, {kFailureDecisionTopic, kRunControlTopic}}},

@@ -194,7 +194,7 @@ TEST(SecurityRoles, PolicyOfTheIssue) {
     }
     EXPECT_EQ(pub,
               (std::set<std::string>{dds::kProcessStatusTopic, dds::kEventTopic, dds::kSatelliteStateTopic,
-                                     dds::kAdcsTelemetryTopic, dds::kRelativeStateTopic,
+                                     dds::kEnvironmentRequestTopic, dds::kAdcsTelemetryTopic, dds::kRelativeStateTopic,
                                      dds::kAttitudeCommandTopic, dds::kFormationTelemetryTopic}));
     for (const auto& [t, p] : grants(r, false)) {
       if (t == dds::kEnvironmentSampleTopic) {
@@ -211,7 +211,7 @@ TEST(SecurityRoles, PolicyOfTheIssue) {
             (std::set<std::pair<std::string, std::string>>{{"cs/process_status", rp}}));
   // Recorder: every topic in the run and (literally) the satellite wildcard; writes status and events only.
   const auto& rec = role_of(roles, "recorder");
-  EXPECT_EQ(grants(rec, false).size(), 12u * 2u);
+  EXPECT_EQ(grants(rec, false).size(), 13u * 2u);
   EXPECT_TRUE(grants(rec, false).count({dds::kEnvironmentSampleTopic, rp + ".sat.*"}));
   EXPECT_EQ(grants(rec, true),
             (std::set<std::pair<std::string, std::string>>{{"cs/process_status", rp}, {"cs/event", rp}}));

@@ -9,8 +9,10 @@
 namespace cs {
 namespace {
 
-std::string pair_yaml(double step_s, double duration_s) {
+std::string pair_yaml(double step_s, double duration_s, int window_steps = 1) {
   return R"(
+run: {environment_window_steps: )" +
+         std::to_string(window_steps) + R"(}
 name: coupling
 epoch: "2012-01-01T00:00:00Z"
 step_s: )" +
@@ -61,6 +63,29 @@ TEST(SingleProcessRun, CouplingErrorIsSmallAndShrinksWithStep) {
   std::printf("coupling error after one orbit: dt=10 s: %.3e m, dt=1 s: %.3e m\n", err[0], err[1]);
   EXPECT_LT(err[1], 1e-2);  // 1 cm after an orbit at 340 km with dt = 1 s
   EXPECT_LT(err[1], err[0]);
+}
+
+// Windowed sampling (W steps answered at once along the predicted trajectory) against continuous evaluation:
+// the prediction ignores only the drag over the window, so the coupling error stays that of the per-step
+// exchange, and the windows' own contribution (against W = 1) is orders of magnitude below it. (Here it is
+// nil: the prediction misses a millimetre of drag over the window, and the satellite's scale-height correction
+// of the sampled density along its own altitude cancels that to below the last bit of its state.)
+TEST(SingleProcessRun, WindowedSamplingAddsAlmostNothingToTheCouplingError) {
+  const Scenario one = load_scenario_text(pair_yaml(1.0, 5500), "inline");
+  const auto cont = run_single_process(one, CouplingMode::kContinuous);
+  const auto lock = run_single_process(one, CouplingMode::kLockStep);
+  const double err_1 = (lock.final_eci.at("b").r_m - cont.final_eci.at("b").r_m).norm();
+  for (int w : {10, 100}) {
+    const Scenario sc = load_scenario_text(pair_yaml(1.0, 5500, w), "inline");
+    const auto win = run_single_process(sc, CouplingMode::kLockStep);
+    const double err_w = (win.final_eci.at("b").r_m - cont.final_eci.at("b").r_m).norm();
+    const double from_window = (win.final_eci.at("b").r_m - lock.final_eci.at("b").r_m).norm();
+    RecordProperty("coupling_error_w" + std::to_string(w) + "_m", std::to_string(err_w));
+    std::printf("one orbit, dt = 1 s: coupling error W = 1: %.3e m, W = %d: %.3e m (window alone %.3e m)\n",
+                err_1, w, err_w, from_window);
+    EXPECT_LT(from_window, 1e-6);
+    EXPECT_LT(err_w, 1e-2);
+  }
 }
 
 }  // namespace
