@@ -26,11 +26,11 @@ struct ParticipantOptions {
   TransportOptions transport;      // profile and its settings (scenario run.transport*)
   std::string name;                // participant name, e.g. "satellite/sat-1"
   int expected_participants = 16;  // sizes UDP initial-peer probing on loopback (docs/toolchain.md §9)
-  // A dead process is noticed by its peers after this long. Not shorter: during the discovery storm of a
-  // 50-satellite run on 2 cores, announcements were seen to arrive more than 3 s apart (false "lost" peers).
-  // On one host the launcher notices a dead child at once anyway (waitpid).
+  // A dead process is noticed by its peers after this long; a run's processes take lease_duration_s(N)
+  // (service_timing.h), 10 s and longer for large runs.
   double lease_duration_s = 10.0;
-  // SHM: messages this participant's port queues before a sender must drop and repair (0 = Fast DDS's 512).
+  // SHM: messages this participant's port queues before a sender must drop and repair (0: 4096, see
+  // run_participant.cpp).
   // The recorder, which hears every writer, takes a deep one.
   std::uint32_t shm_port_queue_capacity = 0;
   // A tap that creates its readers for the writers it discovers (the recorder): with a discovery server, a

@@ -64,6 +64,7 @@ ServiceNode::ServiceNode(const Scenario& sc, ProcessIdentity who)
   opts.shm_port_queue_capacity = who.shm_port_queue_capacity;
   set_security(opts, sc, name_);
   opts.expected_participants = expected_participants(sc.satellites.size());
+  opts.lease_duration_s = lease_duration_s(sc.satellites.size());
   // A restarted satellite (participant id from the top of the range) probes every id: two restarted ones
   // must find each other, and neither is in the others' range (UDP discovery on 127.0.0.1, docs/toolchain.md
   // §9).

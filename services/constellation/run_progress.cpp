@@ -41,6 +41,7 @@ void RunProgress::open(fdds::WaitSet& ws) {
   }
   po.name = "constellation@" + plan_.run_id;
   po.expected_participants = dds::expected_participants(plan_.sc.satellites.size());
+  po.lease_duration_s = dds::lease_duration_s(plan_.sc.satellites.size());
   dds_ = std::make_unique<dds::RunParticipant>(po, plan_.run_id);
   status_reader_ =
       dds_->reader(dds_->topic<constellation::ProcessStatusPubSubType>(dds::kProcessStatusTopic),

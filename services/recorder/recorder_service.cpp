@@ -108,6 +108,7 @@ class RecorderService {
     po.name = dds::participant_name("recorder-tap", o.run_id);
     dds::set_security(po, sc, "recorder");
     po.expected_participants = dds::expected_participants(sc.satellites.size());
+    po.lease_duration_s = dds::lease_duration_s(sc.satellites.size());
     po.shm_port_queue_capacity = dds::kRecorderPortQueueCapacity;  // it hears every writer of the run
     po.discover_every_endpoint = true;  // it learns the topics from the writers it discovers
     std::set<std::string> run_processes = expected_;

@@ -88,5 +88,25 @@ TEST(SingleProcessRun, WindowedSamplingAddsAlmostNothingToTheCouplingError) {
   }
 }
 
+// A satellite with magnetometers and magnetorquers (the wheels survey): the field it is sent is evaluated at the
+// predicted position, a millimetre from its own at most: the attitude differs in its last bits (the digests
+// differ), the orbit not measurably (0 m here).
+TEST(SingleProcessRun, WindowedSamplingOfAnAdcsSatelliteStaysWithinMicrometres) {
+  ScenarioOverrides o;
+  o.duration_s = 3000;
+  Scenario sc = load_scenario(std::string(CS_SOURCE_DIR) + "/scenarios/wheels-survey-600km.yaml", o);
+  ASSERT_EQ(sc.run.environment_window_steps, 10);
+  const auto windowed = run_single_process(sc, CouplingMode::kLockStep);
+  sc.run.environment_window_steps = 1;
+  const auto per_step = run_single_process(sc, CouplingMode::kLockStep);
+  const auto& a = windowed.final_eci.begin()->second;
+  const auto& b = per_step.final_eci.begin()->second;
+  const double dr = (a.r_m - b.r_m).norm();
+  RecordProperty("window_10_vs_1_adcs_m", std::to_string(dr));
+  std::printf("wheels survey, 3000 s: windowed (W = 10) against per-step sampling: %.3e m\n", dr);
+  EXPECT_NE(windowed.state_digest, per_step.state_digest);  // the field does differ in the last bits
+  EXPECT_LT(dr, 1e-6);
+}
+
 }  // namespace
 }  // namespace cs
