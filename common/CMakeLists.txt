@@ -32,6 +32,8 @@ file(GLOB CS_DDS_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds/*.cpp)
 add_library(cs_dds STATIC ${CS_DDS_SRC})
 # The conversions (dds/message_conversions.h) take the node's plain inputs and outputs (common/sim, no DDS).
 target_link_libraries(cs_dds PUBLIC cs_topics cs_scenario cs_sim cs_process cs_security fastrtps fastcdr)
+# The transport counts file (dds/transport_counts_file.h) is JSON.
+target_link_libraries(cs_dds PRIVATE nlohmann_json::nlohmann_json)
 
 # DDS Security: the run-local PKI and signed governance/permissions made with /usr/bin/openssl. No DDS in it.
 file(GLOB CS_SECURITY_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/security/*.cpp)
