@@ -14,6 +14,7 @@
 #include "dds/security_qos.h"
 #include "dds/service_timing.h"
 #include "dds/topic_names.h"
+#include "dds/transport_counters.h"
 
 namespace cs::dds {
 
@@ -44,7 +45,7 @@ void add_shm(fdds::DomainParticipantQos& q, const ParticipantOptions& opts) {
   auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
   shm->segment_size(kShmSegmentBytes);
   if (opts.shm_port_queue_capacity > 0) shm->port_queue_capacity(opts.shm_port_queue_capacity);
-  q.transport().user_transports.push_back(shm);
+  q.transport().user_transports.push_back(counted(shm));
 }
 
 // UDPv4 bound to one address; initial_peers_range > 0 sizes the unicast peer probing (docs/toolchain.md §9).
@@ -55,7 +56,7 @@ void add_udp(fdds::DomainParticipantQos& q, const std::string& address, int init
   // processes on one host bound to a network address never reach each other (measured, 2.9.1).
   if (address != "127.0.0.1") udp->interfaceWhiteList.push_back("127.0.0.1");
   if (initial_peers_range > 0) udp->maxInitialPeersRange = static_cast<uint32_t>(initial_peers_range);
-  q.transport().user_transports.push_back(udp);
+  q.transport().user_transports.push_back(counted(udp));
 }
 
 // Discovery traffic on unicast address:auto-port only (no multicast listener); with peers, the same address
