@@ -8,10 +8,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -28,6 +30,7 @@
 
 #include "bench_scenario.h"
 #include "bench_stats.h"
+#include "dds/transport_counts_file.h"
 #include "process/child_process.h"
 #include "process_monitor.h"
 #include "round_trip.h"
@@ -74,6 +77,28 @@ struct RecordingFigures {
   bool complete = false;
 };
 
+// The DDS messages the processes of one kind handled (their transport counts files, summed), and their CPU.
+struct HandledByKind {
+  int processes = 0;
+  std::array<double, dds::kSummaryFields> counts{};  // dds::SummaryField order
+  double cpu_s = 0;                                  // sampled per role (ProcessMonitor)
+};
+
+// The transport counts of one run: the whole run (start-up and shutdown included) and, from the counts'
+// series, the stepping alone.
+struct HandledMessages {
+  std::string dir;  // CS_TRANSPORT_COUNTS_DIR of the run
+  int files = 0;
+  std::map<std::string, HandledByKind> whole;  // by process kind
+  // Stepping: between the first and the last step every satellite's state reached the probe (source
+  // timestamps), else the launch + start-up to the last step; its steps, by process kind.
+  bool stepping_ok = false;
+  std::string stepping_from;  // "probe" or "launch + start-up"
+  double stepping_s = 0;
+  std::uint64_t stepping_steps = 0;
+  std::map<std::string, HandledByKind> stepping;
+};
+
 // One `constellation run`, as measured by run_distributed.
 struct DistributedRun {
   int domain = 0;
@@ -100,6 +125,7 @@ struct DistributedRun {
   double cpu_to_last_step_all = 0;  // sum over the roles
   RecordingFigures rec;
   std::string recording_error;  // recording enabled, but summary.json has no complete recording (an error)
+  HandledMessages handled;
 };
 
 // One N: the distributed run as a user gets it (with the recorder), the single process, and the same
@@ -172,6 +198,82 @@ void warn_stale_discovery_port(int domain) {
       << port << "_mutex while nothing runs on the domain, or choose another --domain-base.\n ";
 }
 
+// The process kind of an executable of a run, as the process monitor names its roles.
+std::string process_kind(const std::string& executable) {
+  return executable == "constellation" ? "launcher" : executable;
+}
+
+// The launcher's environment: this process's, with CS_TRANSPORT_COUNTS_DIR=DIR (the launcher's children
+// inherit it: child_process.cpp execvp).
+std::vector<std::string> launcher_environment(const std::string& dir) {
+  const std::string key = std::string(dds::kTransportCountsDirVariable) + "=";
+  std::vector<std::string> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (std::strncmp(*e, key.c_str(), key.size()) != 0) env.emplace_back(*e);
+  }
+  env.push_back(key + dir);
+  return env;
+}
+
+// The probe's first and last step that every satellite's state reached (system clock, the source
+// timestamps), from the records it wrote (step_probe.cpp).
+bool probe_step_window(const std::string& path, int satellites, std::int64_t& from_ns, std::int64_t& to_ns,
+                       std::uint64_t& steps) {
+  std::ifstream in(path);
+  std::string w1, w2, w3;
+  std::uint64_t samples = 0, n = 0;
+  int matched = 0;
+  in >> w1 >> samples >> w2 >> matched >> w3 >> n;
+  if (!in || w1 != "samples") return false;
+  std::optional<std::uint64_t> first, last;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    std::uint32_t count = 0;
+    std::int64_t source_ns = 0, arrival_ns = 0;
+    if (!(in >> count >> source_ns >> arrival_ns)) return false;
+    if (count != static_cast<std::uint32_t>(satellites)) continue;
+    if (!first) {
+      first = k;
+      from_ns = source_ns;
+    }
+    last = k;
+    to_ns = source_ns;
+  }
+  if (!first || *last <= *first || to_ns <= from_ns) return false;
+  steps = *last - *first;
+  return true;
+}
+
+// Reads the run's transport counts files: the whole run by kind and, between FROM and TO (system clock
+// ns), the stepping; CPU per kind from the monitor (ROLES: whole run; CPU_FROM, CPU_TO: the window's ends).
+void read_handled(HandledMessages& h, const std::map<std::string, RoleSummary>& roles,
+                  const std::map<std::string, double>& cpu_from, const std::map<std::string, double>& cpu_to,
+                  std::int64_t from_ns, std::int64_t to_ns) {
+  const auto processes = dds::read_transport_counts(h.dir);
+  h.files = static_cast<int>(processes.size());
+  for (const auto& p : processes) {
+    const std::string kind = process_kind(p.executable);
+    HandledByKind& w = h.whole[kind];
+    HandledByKind& s = h.stepping[kind];
+    ++w.processes;
+    ++s.processes;
+    const dds::CountsSummary total = dds::summary_of(p.total);
+    const dds::CountsSummary a = p.at(from_ns), b = p.at(to_ns);
+    for (std::size_t f = 0; f < dds::kSummaryFields; ++f) {
+      w.counts[f] += static_cast<double>(total[f]);
+      s.counts[f] += static_cast<double>(b[f]) - static_cast<double>(a[f]);
+    }
+  }
+  auto cpu = [](const std::map<std::string, double>& m, const std::string& kind) {
+    const auto it = m.find(kind);
+    return it == m.end() ? 0.0 : it->second;
+  };
+  for (auto& [kind, w] : h.whole) {
+    const auto it = roles.find(kind);
+    w.cpu_s = it == roles.end() ? 0.0 : it->second.cpu_s;
+    h.stepping[kind].cpu_s = cpu(cpu_to, kind) - cpu(cpu_from, kind);
+  }
+}
+
 // Starts `constellation run` held at a pipe until the probe and the monitor are in place, measures it, and
 // reads its summary. The launcher's run id begins with its pid in hex, hence the probe's partition "cs.<hex
 // pid>-*".
@@ -190,6 +292,15 @@ void run_distributed(const Options& o, const std::string& yaml_path, const Scena
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // Every process of the run counts the DDS messages it handles into a folder of its own (a fresh one).
+  r.handled.dir = r.run_dir + "/transport-counts";
+  std::error_code counts_ec;
+  fs::remove_all(r.handled.dir, counts_ec);
+  fs::create_directories(r.handled.dir);
+  std::vector<std::string> env = launcher_environment(r.handled.dir);
+  std::vector<char*> envp;
+  for (auto& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
   const std::string log = r.run_dir + ".launcher.log";
   const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd < 0) throw std::runtime_error("cannot open " + log);
@@ -205,7 +316,7 @@ void run_distributed(const Options& o, const std::string& yaml_path, const Scena
     if (::read(go[0], &c, 1) != 1) _exit(126);
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
-    ::execv(argv[0], argv.data());
+    ::execve(argv[0], argv.data(), envp.data());
     _exit(127);
   }
   ::close(go[0]);
@@ -228,6 +339,7 @@ void run_distributed(const Options& o, const std::string& yaml_path, const Scena
   }
   ProcessMonitor monitor(pid, o.sample_hz);
   const auto t0 = Clock::now();
+  const auto t0_system = std::chrono::system_clock::now();
   const char c = 'g';
   if (::write(go[1], &c, 1) != 1) throw std::runtime_error("cannot start the launcher");
   ::close(go[1]);
@@ -291,6 +403,29 @@ void run_distributed(const Options& o, const std::string& yaml_path, const Scena
   r.step_mean_us = r.steps > 0 ? 1e6 * r.wall_s / static_cast<double>(r.steps) : 0;
   r.cpu_to_last_step = monitor.cpu_by_role_at(r.startup_s + r.wall_s);
   for (const auto& [name, cpu] : r.cpu_to_last_step) r.cpu_to_last_step_all += cpu;
+  {
+    // The stepping window: from the probe's records, else the launch + start-up to the last step.
+    auto since_launch_ns = [&](double s) {
+      return std::chrono::duration_cast<std::chrono::nanoseconds>(t0_system.time_since_epoch()).count() +
+             static_cast<std::int64_t>(s * 1e9);
+    };
+    HandledMessages& h = r.handled;
+    std::int64_t from_ns = 0, to_ns = 0;
+    if (r.probe.ok && probe_step_window(r.run_dir + ".probe.txt", static_cast<int>(sc.satellites.size()),
+                                        from_ns, to_ns, h.stepping_steps)) {
+      h.stepping_from = "probe";
+    } else {
+      h.stepping_from = "launch + start-up";
+      from_ns = since_launch_ns(r.startup_s);
+      to_ns = since_launch_ns(r.startup_s + r.wall_s);
+      h.stepping_steps = r.steps;
+    }
+    h.stepping_s = 1e-9 * static_cast<double>(to_ns - from_ns);
+    h.stepping_ok = h.stepping_s > 0 && h.stepping_steps > 0;
+    const double from_s = 1e-9 * static_cast<double>(from_ns - since_launch_ns(0));
+    read_handled(h, r.roles, monitor.cpu_by_role_at(from_s), monitor.cpu_by_role_at(from_s + h.stepping_s),
+                 from_ns, to_ns);
+  }
   if (!r.probe.ok) std::cout << " (" << r.probe.error << "; no step percentiles)" << std::flush;
   if (!r.probe.source_dt_s.empty()) {
     std::vector<double> us;
@@ -339,6 +474,104 @@ const RoleSummary& role(const DistributedRun& r, const std::string& name) {
   static const RoleSummary none;
   auto it = r.roles.find(name);
   return it == r.roles.end() ? none : it->second;
+}
+
+// The kinds in the table's order; any other executable after them.
+std::vector<std::string> kinds_in_order(const std::map<std::string, HandledByKind>& by_kind) {
+  std::vector<std::string> kinds;
+  for (const char* k : {"satellite", "environment", "supervisor", "recorder", "launcher"}) {
+    if (by_kind.count(k)) kinds.emplace_back(k);
+  }
+  for (const auto& [k, v] : by_kind) {
+    if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
+  }
+  return kinds;
+}
+
+// One block of the table: each kind's counts per satellite-step (N x STEPS), the satellites' also per
+// satellite process and step, and all the kinds together.
+void print_handled_rows(const std::string& label, int n, std::uint64_t steps,
+                        const std::map<std::string, HandledByKind>& by_kind) {
+  auto row = [&](const std::string& kind, int processes, const HandledByKind& k, double divisor) {
+    std::cout << std::setw(12) << label << "  " << std::left << std::setw(18) << kind << std::right
+              << std::setw(6) << processes;
+    for (dds::SummaryField f : {dds::kRtpsMessages, dds::kDataUser, dds::kHeartbeatUser, dds::kAckNackUser,
+                                dds::kGapUser, dds::kBuiltin, dds::kSends, dds::kSendDestinations}) {
+      std::cout << std::setw(f == dds::kBuiltin ? 17 : 12) << fmt(k.counts[f] / divisor, 2);
+    }
+    std::cout << std::setw(11) << fmt(1e6 * k.cpu_s / divisor, 1) << "\n";
+  };
+  const double sat_steps = static_cast<double>(n) * static_cast<double>(std::max<std::uint64_t>(steps, 1));
+  HandledByKind all;
+  for (const std::string& kind : kinds_in_order(by_kind)) {
+    const HandledByKind& k = by_kind.at(kind);
+    row(kind, k.processes, k, sat_steps);
+    if (kind == "satellite" && k.processes > 0) {
+      row("  per sat. process", k.processes, k,
+          static_cast<double>(k.processes) * static_cast<double>(std::max<std::uint64_t>(steps, 1)));
+    }
+    all.processes += k.processes;
+    for (std::size_t f = 0; f < dds::kSummaryFields; ++f) all.counts[f] += k.counts[f];
+    all.cpu_s += k.cpu_s;
+  }
+  row("all", all.processes, all, sat_steps);
+}
+
+// "DDS messages handled per satellite-step": every run's transport counts, whole and stepping alone.
+void print_handled(const std::vector<SizeResult>& results) {
+  struct Labelled {
+    std::string label;
+    int n;
+    const DistributedRun* r;
+  };
+  std::vector<Labelled> runs;
+  for (const auto& r : results) {
+    if (r.ok) runs.push_back({std::to_string(r.n), r.n, &r});
+    if (r.norec && r.norec->ok) runs.push_back({std::to_string(r.n) + " w/o rec", r.n, &*r.norec});
+  }
+  auto header = [] {
+    std::cout << "           N  kind               procs   RTPS msgs   DATA user   HEARTBEAT     ACKNACK"
+                 "         GAP  builtin (disc.)       sends  send dest.     CPU us\n";
+  };
+  std::cout
+      << "\nDDS messages handled per satellite-step (received; transport counters): whole run, start-up "
+         "and shutdown included\n";
+  header();
+  for (const auto& [label, n, r] : runs) {
+    if (r->handled.files == 0) {
+      std::cout << std::setw(12) << label << "  no transport counts files in " << r->handled.dir << "\n";
+      continue;
+    }
+    print_handled_rows(label, n, r->steps, r->handled.whole);
+  }
+  std::cout << "\nThe same, stepping only (between the first and the last step; each process's counts "
+               "sampled at most 20 ms apart\nwhile messages flow)\n";
+  header();
+  for (const auto& [label, n, r] : runs) {
+    if (r->handled.files == 0 || !r->handled.stepping_ok) continue;
+    print_handled_rows(label, n, r->handled.stepping_steps, r->handled.stepping);
+  }
+  for (const auto& [label, n, r] : runs) {
+    if (r->handled.files == 0 || !r->handled.stepping_ok) continue;
+    std::cout << "  N = " << label << ": stepping " << r->handled.stepping_steps << " steps in "
+              << fmt(r->handled.stepping_s, 3) << " s (window from the " << r->handled.stepping_from << ")\n";
+  }
+  std::cout
+      << "Each figure: the count over the processes of the kind / (N x steps); \"per sat. process\": / "
+         "(satellite processes\n"
+         "x steps). Received by each process: RTPS messages (datagrams, shared-memory buffers); DATA "
+         "(+ DATA_FRAG),\n"
+         "HEARTBEAT (+ HEARTBEAT_FRAG), ACKNACK (+ NACK_FRAG) and GAP submessages of user endpoints (the "
+         "run's topics);\n"
+         "builtin: every submessage of builtin endpoints (SPDP participant announcements, SEDP, "
+         "liveliness). Sends: messages\n"
+         "a process handed to a transport for at least one destination (send dest.: those destinations). "
+         "The whole run\n"
+         "includes start-up (discovery) and shutdown; the stepping window does not. CPU us: the kind's "
+         "sampled CPU (whole\n"
+         "run: to its last sample; stepping: between the window's ends) per satellite-step. The step "
+         "probe is not counted,\n"
+         "its traffic is (the satellites send to it).\n";
 }
 
 struct Target {
@@ -623,6 +856,8 @@ int bench_main(const Options& o) {
     }
   }
 
+  print_handled(results);
+
   // 4. Cost growth.
   std::vector<double> xs, ys, ys_single;
   for (const auto& r : results) {
@@ -811,6 +1046,39 @@ int bench_main(const Options& o) {
       }
       return rj;
     };
+    // The DDS messages handled (transport counts): by kind, totals and per satellite-step.
+    auto handled_json = [](const DistributedRun& r, int n) {
+      auto by_kind = [n](const std::map<std::string, HandledByKind>& m, std::uint64_t steps) {
+        const double sat_steps =
+            static_cast<double>(n) * static_cast<double>(std::max<std::uint64_t>(steps, 1));
+        json k = json::object();
+        for (const auto& [kind, h] : m) {
+          json totals = json::object(), per = json::object(), per_process = json::object();
+          for (std::size_t f = 0; f < dds::kSummaryFields; ++f) {
+            const char* name = dds::summary_field_name(static_cast<dds::SummaryField>(f));
+            totals[name] = h.counts[f];
+            per[name] = h.counts[f] / sat_steps;
+            per_process[name] = h.counts[f] / (std::max(h.processes, 1) *
+                                               static_cast<double>(std::max<std::uint64_t>(steps, 1)));
+          }
+          k[kind] = {{"processes", h.processes},  {"totals", totals},
+                     {"per_satellite_step", per}, {"per_process_step", per_process},
+                     {"cpu_s_sampled", h.cpu_s},  {"cpu_us_per_satellite_step", 1e6 * h.cpu_s / sat_steps}};
+        }
+        return k;
+      };
+      json j;
+      j["counts_dir"] = r.handled.dir;
+      j["files"] = r.handled.files;
+      j["whole_run"] = {{"steps", r.steps}, {"by_kind", by_kind(r.handled.whole, r.steps)}};
+      if (r.handled.stepping_ok) {
+        j["stepping"] = {{"window_from", r.handled.stepping_from},
+                         {"window_s", r.handled.stepping_s},
+                         {"steps", r.handled.stepping_steps},
+                         {"by_kind", by_kind(r.handled.stepping, r.handled.stepping_steps)}};
+      }
+      return j;
+    };
     json runs = json::array();
     for (const auto& r : results) {
       json x;
@@ -837,6 +1105,7 @@ int bench_main(const Options& o) {
       x["digest_match"] = r.digest_match;
       x["distribution_overhead"] = r.overhead;
       x["recording"] = recording_json(r);
+      x["dds_messages_handled"] = handled_json(r, r.n);
       if (r.norec) {
         const DistributedRun& b = *r.norec;
         json w;
@@ -853,6 +1122,7 @@ int bench_main(const Options& o) {
           w["processes_by_role"] = roles_json(b);
           w["monitor_samples"] = b.monitor_samples;
           w["digest_match"] = r.norec_digest_match;
+          w["dds_messages_handled"] = handled_json(b, r.n);
         }
         x["without_recording"] = w;
       }
