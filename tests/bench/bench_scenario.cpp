@@ -27,10 +27,21 @@ std::string bench_scenario_yaml(const BenchScenarioParams& p) {
   y << "epoch: 2025-06-01T00:00:00Z\n";
   y << "step_s: " << p.step_s << "\n";
   y << "duration_s: " << p.duration_s << "\n";
-  y << "environment:\n"
-       "  gravity: {j2: true}\n"
-       "  atmosphere: {model: exponential, corotating: true}\n"
-       "  magnetic_field: {model: tilted-dipole}\n";
+  const bool adcs = p.adcs || p.full_models;
+  if (p.full_models) {
+    y << "environment:\n"
+         "  gravity: {j2: true}\n"
+         "  atmosphere: {model: gost, corotating: true}\n"
+         "  magnetic_field: {model: igrf, degree: 10}\n"
+         "  shadow: conical\n"
+         "  space_weather: {f107: 125, f107_avg: 125, kp: 2}\n";
+  } else {
+    y << "environment:\n"
+         "  gravity: {j2: true}\n"
+         "  atmosphere: {model: exponential, corotating: true}\n"
+         "  magnetic_field: {model: tilted-dipole}\n";
+  }
+  const char* altitude = p.full_models ? "340e3" : "500e3";
   y << "run:\n"
        "  domain_id: "
     << p.domain_id
@@ -56,9 +67,9 @@ std::string bench_scenario_yaml(const BenchScenarioParams& p) {
         << "        - {normal_body: [0, 1, 0], area_m2: 0.6}\n"
         << "    attitude: {euler_lvlh_deg: [0, 0, 45]}\n"
         << "    orbit:\n"
-        << "      elements: {altitude_m: 500e3, e: 0, i_deg: 53, raan_deg: " << raan
+        << "      elements: {altitude_m: " << altitude << ", e: 0, i_deg: 53, raan_deg: " << raan
         << ", true_anomaly_deg: " << nu << "}\n";
-      if (p.adcs) {
+      if (adcs) {
         // The hardware and ADCS of scenarios/wheels-survey-600km.yaml, holding nadir (guidance default).
         y << "    inertia_kg_m2: [38, 47, 51]\n"
              "    wheels: {layout: ge-pyramid, gamma_deg: 72, rotor_inertia_kg_m2: 0.02, max_torque_Nm: "
@@ -66,12 +77,15 @@ std::string bench_scenario_yaml(const BenchScenarioParams& p) {
              "             max_momentum_Nms: 10, dry_friction_Nm: 2e-4}\n"
              "    magnetorquers: {max_dipole_Am2: 200}\n"
              "    sensors:\n"
-             "      star_tracker: {period_s: 0.25, noise_rad: 1e-5}\n"
+             "      star_tracker: {period_s: "
+          << (p.full_models ? "0.1" : "0.25")
+          << ", noise_rad: 1e-5}\n"
              "      gyro: {noise_rad_s: 1e-6}\n"
              "      wheel_speed: {period_s: 0.1, noise_rad_s: 0.01}\n"
              "      magnetometer: {noise_T: 1e-7}\n"
              "    adcs:\n"
-             "      period_s: 2\n"
+             "      period_s: "
+          << (p.full_models ? "0.1" : "2") << "\n"
              "      attitude_law: {b: [1, 1, 1], c: [0.08, 0.08, 0.08], k_1_s2: [0.04, 0.04, 0.04], p: [1, "
              "1, 1],\n"
              "                     rate_damping_1_s: [0.32, 0.32, 0.32], integral_limit: [2e-4, 2e-4, "

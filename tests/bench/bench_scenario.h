@@ -11,6 +11,10 @@ struct BenchScenarioParams {
   int domain_id = 40;
   bool recording = true;  // recording: {enabled: ...}; true is what `constellation run` does by default
   bool adcs = false;      // every satellite with the [WHEELS] survey satellite's wheels, sensors and ADCS
+  // The full-models case (issue 16's comparison with a single-process simulator): 340 km, GOST density
+  // (F10.7 = F81 = 125, Kp 2) co-rotating, IGRF to degree 10, conical shadow, and every satellite with four
+  // wheels, magnetorquers and its ADCS at 10 Hz holding nadir (implies adcs).
+  bool full_models = false;
 };
 
 // Number of orbit planes used for n satellites: the largest divisor of n not above sqrt(n).

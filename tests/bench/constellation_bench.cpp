@@ -47,6 +47,9 @@ using nlohmann::json;
 
 // NASA 42, single process, the reference figures of the targets (simulated seconds per wall second).
 const std::map<int, double> kNasa42{{1, 7100}, {2, 5300}, {10, 1460}, {50, 306}};
+// The same single-process simulator with the full models (--full-models: GOST, IGRF 10, wheels, magnetorquers,
+// ADCS at 10 Hz), end to end, as measured on this machine (issue 16).
+const std::map<int, double> kNasa42FullModels{{2, 5393}, {10, 1548}, {50, 335}};
 
 struct Options {
   std::vector<int> sizes{1, 4, 16, 50};
@@ -64,6 +67,7 @@ struct Options {
   int rtt_domain = 0;
   bool no_step_probe = false;
   bool no_recording_comparison = false;
+  bool full_models = false;
   bool probe = false;
   ProbeOptions probe_opts;
 };
@@ -646,6 +650,7 @@ int bench_main(const Options& o) {
       p.duration_s = o.duration_s;
       p.domain_id = domain;
       p.recording = recording;
+      p.full_models = o.full_models;
       yaml_path = work + "/bench-" + std::to_string(r.n) + (recording ? "" : "-norec") + ".yaml";
       const std::string yaml = bench_scenario_yaml(p);
       std::ofstream(yaml_path) << yaml;
@@ -966,6 +971,20 @@ int bench_main(const Options& o) {
               << ("(" + fmt(r->single_speed / v, 2) + ")") << "\n";
   }
 
+  // End to end, as a user waits for it: simulated seconds over the launcher's whole life (start-up, run,
+  // shutdown), against the single-process simulator's end-to-end figures of the same models.
+  std::cout << "\nEnd to end (start-up and shutdown included), sim s per wall s"
+            << (o.full_models ? ", full models" : "") << "\n";
+  std::cout << "     N   launcher wall s   end-to-end   stepping only   42 (same models)\n";
+  for (const SizeResult& r : results) {
+    if (!r.ok) continue;
+    const auto& ref = o.full_models ? kNasa42FullModels : kNasa42;
+    const auto it = ref.find(r.n);
+    std::cout << std::setw(6) << r.n << std::setw(18) << fmt(r.launcher_wall_s, 2) << std::setw(13)
+              << fmt(o.duration_s / std::max(r.launcher_wall_s, 1e-9), 0) << std::setw(16) << fmt(r.speed, 0)
+              << std::setw(19) << (it == ref.end() ? std::string("-") : fmt(it->second, 0)) << "\n";
+  }
+
   // 6. JSON.
   if (!o.json_path.empty()) {
     json j;
@@ -1206,6 +1225,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-recording-comparison", o.no_recording_comparison,
                "skip the second distributed run per N without the recorder (the baseline of the recording's "
                "cost)");
+  app.add_flag("--full-models", o.full_models,
+               "the full-models case: 340 km, GOST co-rotating, IGRF 10, conical shadow, four wheels, "
+               "magnetorquers and the ADCS at 10 Hz on every satellite");
   app.add_flag("--pong", o.pong, "internal: the echo side of the round trip")->group("");
   app.add_option("--rtt-domain", o.rtt_domain, "internal: domain of --pong")->group("");
   app.add_flag("--probe", o.probe, "internal: the per-step timing probe of a run")->group("");
