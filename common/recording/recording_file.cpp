@@ -45,6 +45,9 @@ const ChannelType& RecordingFile::channel_type(std::uint16_t channel_id) {
 
 McapReadReport RecordingFile::for_each(const Visitor& visit, const std::set<std::string>& topics,
                                        bool decode) {
+  // Each pass reads the channels and schemas again (McapReader::read starts afresh): what was cached of the
+  // last pass points into the reader's old records.
+  types_.clear();
   return reader_.read([&](const McapMessageView& m) {
     const ChannelType& t = channel_type(m.channel_id);
     if (!topics.empty() && (t.channel == nullptr || topics.count(t.channel->topic) == 0)) return;

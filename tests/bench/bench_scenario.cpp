@@ -49,6 +49,7 @@ std::string bench_scenario_yaml(const BenchScenarioParams& p) {
        "  transport: shm\n"
        "  realtime: 0\n"
        "  seed: 1\n";
+  if (p.environment_window_steps > 0) y << "  environment_window_steps: " << p.environment_window_steps << "\n";
   y << "recording: {enabled: " << (p.recording ? "true" : "false") << "}\n";
   y << "satellites:\n";
   for (int plane = 0; plane < planes; ++plane) {

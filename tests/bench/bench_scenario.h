@@ -15,6 +15,7 @@ struct BenchScenarioParams {
   // (F10.7 = F81 = 125, Kp 2) co-rotating, IGRF to degree 10, conical shadow, and every satellite with four
   // wheels, magnetorquers and its ADCS at 10 Hz holding nadir (implies adcs).
   bool full_models = false;
+  int environment_window_steps = 0;  // run.environment_window_steps; 0: the scenario default
 };
 
 // Number of orbit planes used for n satellites: the largest divisor of n not above sqrt(n).

@@ -68,6 +68,7 @@ struct Options {
   bool no_step_probe = false;
   bool no_recording_comparison = false;
   bool full_models = false;
+  int environment_window_steps = 0;
   bool probe = false;
   ProbeOptions probe_opts;
 };
@@ -651,6 +652,7 @@ int bench_main(const Options& o) {
       p.domain_id = domain;
       p.recording = recording;
       p.full_models = o.full_models;
+      p.environment_window_steps = o.environment_window_steps;
       yaml_path = work + "/bench-" + std::to_string(r.n) + (recording ? "" : "-norec") + ".yaml";
       const std::string yaml = bench_scenario_yaml(p);
       std::ofstream(yaml_path) << yaml;
@@ -1228,6 +1230,10 @@ int main(int argc, char** argv) {
   app.add_flag("--full-models", o.full_models,
                "the full-models case: 340 km, GOST co-rotating, IGRF 10, conical shadow, four wheels, "
                "magnetorquers and the ADCS at 10 Hz on every satellite");
+  app.add_option("--environment-window", o.environment_window_steps,
+                 "run.environment_window_steps of the scenarios (1 = a sample per step; default: the "
+                 "scenario default, 10)")
+      ->check(CLI::Range(1, 100));
   app.add_flag("--pong", o.pong, "internal: the echo side of the round trip")->group("");
   app.add_option("--rtt-domain", o.rtt_domain, "internal: domain of --pong")->group("");
   app.add_flag("--probe", o.probe, "internal: the per-step timing probe of a run")->group("");

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "models/environment_models.h"
+#include "models/windowed_sampling.h"
 #include "scenario/scenario_loader.h"
 #include "sim/formation_setup.h"
 #include "sim/journal_payloads.h"
@@ -64,8 +65,16 @@ std::map<std::string, NodeLog> run_nodes(const Scenario& sc,
   for (std::uint64_t k = 0; k < sc.steps(); ++k) {
     for (auto& n : nodes) {
       NodeLog& log = logs[n->sat_id()];
-      log.samples[k] = env.sample(n->model().state(), n->model().t_s());
-      n->push_environment_sample(k, log.samples[k]);
+      // As the environment service answers: the window's samples at its first step.
+      const int w = sc.run.environment_window_steps;
+      if (starts_window(k, w)) {
+        const auto window =
+            sample_window(env, n->model().state(), n->model().t_s(), sc.step_s, window_length(k, w, sc.steps()));
+        for (std::size_t j = 0; j < window.size(); ++j) {
+          log.samples[k + j] = window[j];
+          n->push_environment_sample(k + j, window[j]);
+        }
+      }
       n->push_failures(k, scheduled_failures(sc, n->sat_id(), k));
       if (n->is_deputy()) {
         log.chief_states[k] = by_id.at(n->chief_id())->model().state();
