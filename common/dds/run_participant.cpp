@@ -41,17 +41,11 @@ Locator_t udp_locator(const std::string& address, int port) {
 // 8 MiB instead of Fast DDS's 0.5 MiB: fewer drops to repair.
 constexpr std::uint32_t kShmSegmentBytes = 8 * 1024 * 1024;
 
-// Messages a participant's shared-memory ports queue (Fast DDS's default: 512). Discovery goes through these
-// ports too, best-effort: at start-up every participant of a 64-satellite run receives several thousand
-// discovery messages within seconds, and a participant whose announcements were dropped on full ports was
-// declared lost by its peers when its lease ran out (seen on 2 loaded cores).
-constexpr std::uint32_t kDefaultPortQueueCapacity = 4096;
 
 void add_shm(fdds::DomainParticipantQos& q, const ParticipantOptions& opts) {
   auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
   shm->segment_size(kShmSegmentBytes);
-  shm->port_queue_capacity(opts.shm_port_queue_capacity > 0 ? opts.shm_port_queue_capacity
-                                                            : kDefaultPortQueueCapacity);
+  if (opts.shm_port_queue_capacity > 0) shm->port_queue_capacity(opts.shm_port_queue_capacity);
   q.transport().user_transports.push_back(counted(shm));
 }
 

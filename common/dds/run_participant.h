@@ -29,8 +29,7 @@ struct ParticipantOptions {
   // A dead process is noticed by its peers after this long; a run's processes take lease_duration_s(N)
   // (service_timing.h), 10 s and longer for large runs.
   double lease_duration_s = 10.0;
-  // SHM: messages this participant's port queues before a sender must drop and repair (0: 4096, see
-  // run_participant.cpp).
+  // SHM: messages this participant's port queues before a sender must drop and repair (0 = Fast DDS's 512).
   // The recorder, which hears every writer, takes a deep one.
   std::uint32_t shm_port_queue_capacity = 0;
   // A tap that creates its readers for the writers it discovers (the recorder): with a discovery server, a
