@@ -37,7 +37,8 @@ inline constexpr int kRecorderMinLeadSteps = 8;
 // at 64 satellites after 20–30 steps of backlog, and every overflow cost a repair round and a stall.
 inline int recorder_lead_steps(std::size_t satellites) {
   const auto n = static_cast<long>(std::max<std::size_t>(satellites, 1));
-  const long by_port = static_cast<long>(kRecorderPortQueueCapacity) / (2 * 2 * kRecorderMessagesPerSatelliteStep * n);
+  const long by_port =
+      static_cast<long>(kRecorderPortQueueCapacity) / (2 * 2 * kRecorderMessagesPerSatelliteStep * n);
   return static_cast<int>(std::clamp<long>(by_port, kRecorderMinLeadSteps, kRecorderMaxLeadSteps));
 }
 static_assert(2 * kRecorderMaxLeadSteps < kStreamDepth, "the recorder's lead must fit the writers' history");

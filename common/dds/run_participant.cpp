@@ -41,7 +41,6 @@ Locator_t udp_locator(const std::string& address, int port) {
 // 8 MiB instead of Fast DDS's 0.5 MiB: fewer drops to repair.
 constexpr std::uint32_t kShmSegmentBytes = 8 * 1024 * 1024;
 
-
 void add_shm(fdds::DomainParticipantQos& q, const ParticipantOptions& opts) {
   auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
   shm->segment_size(kShmSegmentBytes);

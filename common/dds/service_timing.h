@@ -25,11 +25,11 @@ inline int expected_participants(std::size_t satellites) {
   return static_cast<int>(satellites) + kParticipantsBesideSatellites;
 }
 // The lease of a run's participants (a peer that announced nothing for this long is lost; each announces
-// itself every lease / 5): 10 s, or 0.2 s per expected participant when more. Every participant's announcement
-// reaches every other one, so announcements cost N² messages per period — at 264 participants and 2 s, 35 000
-// a second, a core of this 2-core machine — and during the discovery storm of a large start-up on 2 cores
-// announcements were seen more than 3 s apart (false "lost" peers at 64 satellites with 10 s). On one host the
-// launcher notices a dead child at once anyway (waitpid), whatever the lease.
+// itself every lease / 5): 10 s, or 0.2 s per expected participant when more. Every participant's
+// announcement reaches every other one, so announcements cost N² messages per period — at 264 participants
+// and 2 s, 35 000 a second, a core of this 2-core machine — and during the discovery storm of a large
+// start-up on 2 cores announcements were seen more than 3 s apart (false "lost" peers at 64 satellites with
+// 10 s). On one host the launcher notices a dead child at once anyway (waitpid), whatever the lease.
 inline double lease_duration_s(std::size_t satellites) {
   const double by_size = 0.2 * static_cast<double>(expected_participants(satellites));
   return by_size > 10.0 ? by_size : 10.0;

@@ -12,7 +12,9 @@ struct Derivative {
   Vec3 dv;
 };
 
-Derivative rate(const GravityModel& g, const StateVector& s) { return {s.v_m_s, gravity_accel_eci(g, s.r_m)}; }
+Derivative rate(const GravityModel& g, const StateVector& s) {
+  return {s.v_m_s, gravity_accel_eci(g, s.r_m)};
+}
 
 StateVector moved(const StateVector& s, const Derivative& d, double h) {
   return {s.r_m + h * d.dr, s.v_m_s + h * d.dv};

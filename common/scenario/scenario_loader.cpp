@@ -338,10 +338,10 @@ class Loader {
   }
 
   void read_run(const Value& v) {
-    const Map m = v.map({"domain_id", "transport", "interface", "discovery_server", "shared_memory",
-                         "realtime", "grant_window_steps", "environment_window_steps", "seed",
-                         "debug_publish_jitter_us",
-                         "restart_on_failure", "checkpoint_every_steps", "max_restarts_per_satellite"});
+    const Map m =
+        v.map({"domain_id", "transport", "interface", "discovery_server", "shared_memory", "realtime",
+               "grant_window_steps", "environment_window_steps", "seed", "debug_publish_jitter_us",
+               "restart_on_failure", "checkpoint_every_steps", "max_restarts_per_satellite"});
     RunOptions& r = sc_.run;
     if (const auto x = m.get("domain_id")) r.domain_id = static_cast<int>(x->integer(0, 232));
     if (const auto x = m.get("transport"))

@@ -68,8 +68,7 @@ const std::vector<PolicyRow>& policy() {
        Dir::kPublish,
        Scope::kRun,
        {kProcessStatusTopic, kEventTopic, kSatelliteStateTopic, kEnvironmentRequestTopic, kAdcsTelemetryTopic,
-        kRelativeStateTopic,
-        kAttitudeCommandTopic, kFormationTelemetryTopic}},
+        kRelativeStateTopic, kAttitudeCommandTopic, kFormationTelemetryTopic}},
       {Kind::kSatellite,
        Dir::kSubscribe,
        Scope::kRun,
@@ -84,9 +83,8 @@ const std::vector<PolicyRow>& policy() {
        Dir::kSubscribe,
        Scope::kRunAndSatelliteTap,
        {kRunControlTopic, kSatelliteStateTopic, kEnvironmentRequestTopic, kEnvironmentModelTopic,
-        kEnvironmentSampleTopic,
-        kProcessStatusTopic, kEventTopic, kRelativeStateTopic, kAttitudeCommandTopic, kFailureRequestTopic,
-        kFailureDecisionTopic, kAdcsTelemetryTopic, kFormationTelemetryTopic}},
+        kEnvironmentSampleTopic, kProcessStatusTopic, kEventTopic, kRelativeStateTopic, kAttitudeCommandTopic,
+        kFailureRequestTopic, kFailureDecisionTopic, kAdcsTelemetryTopic, kFormationTelemetryTopic}},
       // launcher: the progress reader of `constellation run` (run_command.cpp).
       {Kind::kLauncher, Dir::kSubscribe, Scope::kRun, {kProcessStatusTopic}},
       // inject: `constellation inject` (inject_command.cpp; RunFinder only watches participants).

@@ -193,8 +193,9 @@ class EnvironmentService : public fdds::DataReaderListener {
   dds::ServiceNode node_;
   fdds::DataWriter* model_writer_ = nullptr;
   std::map<std::string, fdds::DataWriter*> sample_writers_;
-  std::uint64_t window_ = 1;                         // run.environment_window_steps
-  std::map<std::string, dds::StepSequence> steps_;  // per satellite: the next request expected (every window_)
+  std::uint64_t window_ = 1;  // run.environment_window_steps
+  std::map<std::string, dds::StepSequence>
+      steps_;  // per satellite: the next request expected (every window_)
   fdds::DataReader* state_reader_ = nullptr;
   fdds::WaitSet waitset_;
   fdds::StatusCondition* rc_cond_ = nullptr;

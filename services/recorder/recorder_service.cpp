@@ -37,8 +37,8 @@ constexpr std::chrono::seconds kDrainAfterRunEnd{10};
 // waits to match every writer (it creates readers for the writers it discovers) and while the others leave.
 constexpr std::chrono::milliseconds kPoll{250};
 constexpr std::chrono::milliseconds kShortPoll{100};
-// It confirms the step it holds (the supervisor's back-pressure) every recorder_lead_steps(N) / 4 steps, and at
-// least this often while it advances.
+// It confirms the step it holds (the supervisor's back-pressure) every recorder_lead_steps(N) / 4 steps, and
+// at least this often while it advances.
 constexpr std::chrono::milliseconds kProgressPeriod{200};
 
 std::string utc_now_iso() {
@@ -82,7 +82,8 @@ class RecorderService {
     so.state_topic = dds::kSatelliteStateTopic;
     so.notify_every_steps = static_cast<std::uint64_t>(dds::recorder_lead_steps(sc.satellites.size()) / 4);
     // The environment's requests: one per window (run.environment_window_steps).
-    so.stride_steps[dds::kEnvironmentRequestTopic] = static_cast<std::uint64_t>(sc.run.environment_window_steps);
+    so.stride_steps[dds::kEnvironmentRequestTopic] =
+        static_cast<std::uint64_t>(sc.run.environment_window_steps);
     if (sc.formation) {
       // formation_period_steps (formation/formation_commander.h), without linking the controller here.
       const auto n = static_cast<std::uint64_t>(

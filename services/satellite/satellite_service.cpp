@@ -27,10 +27,10 @@
 #include "dds/topic_names.h"
 #include "digest/state_digest.h"
 #include "formation_link.h"
+#include "models/windowed_sampling.h"
 #include "process/exit_codes.h"
 #include "process/shutdown_signal.h"
 #include "sim/satellite_node.h"
-#include "models/windowed_sampling.h"
 #include "sim/step_journal.h"
 
 namespace cs {
@@ -43,9 +43,9 @@ using constellation::ProcessPhase;
 // The longest one wait on the WaitSet blocks: data, grants, matching and signals wake it at once; this bounds
 // how late the clock-driven checks (deadline, reports, peers lost) run when nothing arrives.
 constexpr std::chrono::milliseconds kWaitSlice{1000};
-// Progress (ProcessStatus RUNNING) once a wall second: the launcher's progress line and the tools' view of the
-// run's pace. Each status goes to four readers and costs a heartbeat and an acknowledgement per reader; five
-// a second were a tenth of a 64-satellite run's messages (docs/benchmark.md "Scale").
+// Progress (ProcessStatus RUNNING) once a wall second: the launcher's progress line and the tools' view of
+// the run's pace. Each status goes to four readers and costs a heartbeat and an acknowledgement per reader;
+// five a second were a tenth of a 64-satellite run's messages (docs/benchmark.md "Scale").
 constexpr std::chrono::milliseconds kProgressPeriod{1000};
 // A step held this long is reported with what it waits for (a peer down, or a bug).
 constexpr std::chrono::seconds kStallReport{10};
@@ -273,17 +273,16 @@ class SatelliteService : public fdds::DataReaderListener {
       fdds::SubscriptionMatchedStatus rcm;
       dds_.run_control_reader()->get_subscription_matched_status(rcm);
       // The requests are read by the environment and, when recording, by the recorder; the states by the
-      // recorder: each writer must see its readers before step 0 goes out. The streams are transient-local, so a reader matched later would be
-      // sent the history, but only as deep as the writer keeps it (kStreamDepth): the start of a run relies
-      // on no such repair.
-      // A formation chief's state is read by its deputies too, and the formation's own writers and readers
-      // must be matched the same way (formation_link.h).
+      // recorder: each writer must see its readers before step 0 goes out. The streams are transient-local,
+      // so a reader matched later would be sent the history, but only as deep as the writer keeps it
+      // (kStreamDepth): the start of a run relies on no such repair. A formation chief's state is read by its
+      // deputies too, and the formation's own writers and readers must be matched the same way
+      // (formation_link.h).
       const int recorders = sc_.recording.enabled ? 1 : 0;
       const int state_readers = recorders + formation_->extra_state_readers();
       const int request_readers = 1 + recorders;
       if (have_model_ && pm.current_count >= state_readers && rm.current_count >= request_readers &&
-          sm.current_count >= 1 &&
-          rcm.current_count >= 1 && formation_->matched(recorders)) {
+          sm.current_count >= 1 && rcm.current_count >= 1 && formation_->matched(recorders)) {
         // Matching is done: from now on only data and grants wake the loop.
         waitset_.detach_condition(state_writer_->get_statuscondition());
         waitset_.detach_condition(request_writer_->get_statuscondition());
@@ -300,9 +299,9 @@ class SatelliteService : public fdds::DataReaderListener {
         std::cout << dds_.name() << ": waiting to be matched: environment model "
                   << (have_model_ ? "held" : "missing") << ", state readers " << pm.current_count << " of "
                   << state_readers << ", request readers " << rm.current_count << " of " << request_readers
-                  << ", sample writers " << sm.current_count << ", grant writers "
-                  << rcm.current_count << ", formation "
-                  << (formation_->matched(recorders) ? "matched" : "not matched") << std::endl;
+                  << ", sample writers " << sm.current_count << ", grant writers " << rcm.current_count
+                  << ", formation " << (formation_->matched(recorders) ? "matched" : "not matched")
+                  << std::endl;
         next_report = Clock::now() + dds::kWaitReportPeriod;
       }
       if (!wait_once(kWaitSlice)) return fail(stop_);
@@ -461,7 +460,8 @@ class SatelliteService : public fdds::DataReaderListener {
   SatelliteNode node_;  // the step; guarded by step_mutex_
   PublishJitter jitter_;
   fdds::DataWriter* state_writer_ = nullptr;
-  fdds::DataWriter* request_writer_ = nullptr;  // the states the environment answers (kEnvironmentRequestTopic)
+  fdds::DataWriter* request_writer_ =
+      nullptr;  // the states the environment answers (kEnvironmentRequestTopic)
   fdds::DataWriter* telemetry_writer_ = nullptr;
   fdds::DataReader* sample_reader_ = nullptr;
   fdds::DataReader* model_reader_ = nullptr;

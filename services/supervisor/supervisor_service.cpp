@@ -39,8 +39,8 @@ using Clock = std::chrono::steady_clock;
 // that with a margin and still ends a run whose satellite never came back within a minute.
 constexpr std::chrono::seconds kRestartGrace{60};
 // The run ends only once the recorder holds the last step of every satellite. When the satellites finish it
-// is at most 2 * recorder_lead_steps(N) steps behind (qos_profiles.h), which it writes in well under a second;
-// 60 s, as for a restart, bounds a recorder that stalled without failing.
+// is at most 2 * recorder_lead_steps(N) steps behind (qos_profiles.h), which it writes in well under a
+// second; 60 s, as for a restart, bounds a recorder that stalled without failing.
 constexpr std::chrono::seconds kRecorderConfirmDeadline{60};
 // The recorder closes its file once the others have left: it records what they send last for up to 10 s
 // (its drain after the end of the run), then writes the file's summary and index. 30 s covers both; a

@@ -49,7 +49,8 @@ std::string bench_scenario_yaml(const BenchScenarioParams& p) {
        "  transport: shm\n"
        "  realtime: 0\n"
        "  seed: 1\n";
-  if (p.environment_window_steps > 0) y << "  environment_window_steps: " << p.environment_window_steps << "\n";
+  if (p.environment_window_steps > 0)
+    y << "  environment_window_steps: " << p.environment_window_steps << "\n";
   y << "recording: {enabled: " << (p.recording ? "true" : "false") << "}\n";
   y << "satellites:\n";
   for (int plane = 0; plane < planes; ++plane) {
@@ -86,7 +87,8 @@ std::string bench_scenario_yaml(const BenchScenarioParams& p) {
              "      magnetometer: {noise_T: 1e-7}\n"
              "    adcs:\n"
              "      period_s: "
-          << (p.full_models ? "0.1" : "2") << "\n"
+          << (p.full_models ? "0.1" : "2")
+          << "\n"
              "      attitude_law: {b: [1, 1, 1], c: [0.08, 0.08, 0.08], k_1_s2: [0.04, 0.04, 0.04], p: [1, "
              "1, 1],\n"
              "                     rate_damping_1_s: [0.32, 0.32, 0.32], integral_limit: [2e-4, 2e-4, "

@@ -47,8 +47,8 @@ using nlohmann::json;
 
 // NASA 42, single process, the reference figures of the targets (simulated seconds per wall second).
 const std::map<int, double> kNasa42{{1, 7100}, {2, 5300}, {10, 1460}, {50, 306}};
-// The same single-process simulator with the full models (--full-models: GOST, IGRF 10, wheels, magnetorquers,
-// ADCS at 10 Hz), end to end, as measured on this machine (issue 16).
+// The same single-process simulator with the full models (--full-models: GOST, IGRF 10, wheels,
+// magnetorquers, ADCS at 10 Hz), end to end, as measured on this machine (issue 16).
 const std::map<int, double> kNasa42FullModels{{2, 5393}, {10, 1548}, {50, 335}};
 
 struct Options {

@@ -75,7 +75,8 @@ TEST(Recording, CountsAreExactFor16SatellitesOverOneOrbit) {
   EXPECT_EQ(c.per_topic.at(dds::kSatelliteStateTopic), n * (k + 1));  // steps 0..K
   EXPECT_EQ(c.per_topic.at(dds::kEnvironmentSampleTopic), n * k);     // one per integrated step
   const auto window = static_cast<std::uint64_t>(sc.run.environment_window_steps);
-  EXPECT_EQ(c.per_topic.at(dds::kEnvironmentRequestTopic), n * ((k + window - 1) / window));  // one per window
+  EXPECT_EQ(c.per_topic.at(dds::kEnvironmentRequestTopic),
+            n * ((k + window - 1) / window));  // one per window
   EXPECT_EQ(c.per_topic.at(dds::kEnvironmentModelTopic), 1u);
   EXPECT_EQ(c.per_topic.at(dds::kEventTopic), 0u);
   // Grant windows of the recorder's lead, then the end of the run.

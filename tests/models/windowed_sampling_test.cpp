@@ -49,9 +49,8 @@ TEST(PredictStates, AgreesWithTheAdaptiveIntegratorUnderJ2) {
   tight.rtol = 1e-13;
   tight.atol_position_m = 1e-9;
   tight.atol_velocity_m_s = 1e-12;
-  OrbitPropagator reference(tight, 0, s0, [&](double, const Vec3& r, const Vec3&) {
-    return gravity_accel_eci(g, r);
-  });
+  OrbitPropagator reference(tight, 0, s0,
+                            [&](double, const Vec3& r, const Vec3&) { return gravity_accel_eci(g, r); });
   for (double step : {1.0, 10.0}) {
     reference.reset(0, s0);
     const auto path = predict_states(g, s0, step, 101);

@@ -429,11 +429,11 @@ TEST(RolePermissions, EachRoleCanCreateExactlyItsProcessEndpoints) {
   };
   std::set<std::string> all;
   for (const auto& [t, type] : type_of_topic()) all.insert(t);
-  const Expected satellite = {with(node_pub, {kSatelliteStateTopic, kEnvironmentRequestTopic,
-                                              kAdcsTelemetryTopic, kRelativeStateTopic,
-                                              kAttitudeCommandTopic, kFormationTelemetryTopic}),
-                              with(node_sub, {kEnvironmentModelTopic, kSatelliteStateTopic,
-                                              kAttitudeCommandTopic, kRelativeStateTopic})};
+  const Expected satellite = {
+      with(node_pub, {kSatelliteStateTopic, kEnvironmentRequestTopic, kAdcsTelemetryTopic,
+                      kRelativeStateTopic, kAttitudeCommandTopic, kFormationTelemetryTopic}),
+      with(node_sub,
+           {kEnvironmentModelTopic, kSatelliteStateTopic, kAttitudeCommandTopic, kRelativeStateTopic})};
   const std::map<std::string, Expected> expected = {
       {kSupervisorIdentity,
        {with(node_pub, {kRunControlTopic, kFailureDecisionTopic}),

@@ -192,10 +192,10 @@ TEST(SecurityRoles, PolicyOfTheIssue) {
       pub.insert(t);
       EXPECT_EQ(p, rp);
     }
-    EXPECT_EQ(pub,
-              (std::set<std::string>{dds::kProcessStatusTopic, dds::kEventTopic, dds::kSatelliteStateTopic,
-                                     dds::kEnvironmentRequestTopic, dds::kAdcsTelemetryTopic, dds::kRelativeStateTopic,
-                                     dds::kAttitudeCommandTopic, dds::kFormationTelemetryTopic}));
+    EXPECT_EQ(pub, (std::set<std::string>{dds::kProcessStatusTopic, dds::kEventTopic,
+                                          dds::kSatelliteStateTopic, dds::kEnvironmentRequestTopic,
+                                          dds::kAdcsTelemetryTopic, dds::kRelativeStateTopic,
+                                          dds::kAttitudeCommandTopic, dds::kFormationTelemetryTopic}));
     for (const auto& [t, p] : grants(r, false)) {
       if (t == dds::kEnvironmentSampleTopic) {
         EXPECT_EQ(p, dds::satellite_partition(run, sat));

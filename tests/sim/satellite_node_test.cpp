@@ -68,8 +68,8 @@ std::map<std::string, NodeLog> run_nodes(const Scenario& sc,
       // As the environment service answers: the window's samples at its first step.
       const int w = sc.run.environment_window_steps;
       if (starts_window(k, w)) {
-        const auto window =
-            sample_window(env, n->model().state(), n->model().t_s(), sc.step_s, window_length(k, w, sc.steps()));
+        const auto window = sample_window(env, n->model().state(), n->model().t_s(), sc.step_s,
+                                          window_length(k, w, sc.steps()));
         for (std::size_t j = 0; j < window.size(); ++j) {
           log.samples[k + j] = window[j];
           n->push_environment_sample(k + j, window[j]);

@@ -68,8 +68,8 @@ TEST(SingleProcessRun, CouplingErrorIsSmallAndShrinksWithStep) {
 // Windowed sampling (W steps answered at once along the predicted trajectory) against continuous evaluation:
 // the prediction ignores only the drag over the window, so the coupling error stays that of the per-step
 // exchange, and the windows' own contribution (against W = 1) is orders of magnitude below it. (Here it is
-// nil: the prediction misses a millimetre of drag over the window, and the satellite's scale-height correction
-// of the sampled density along its own altitude cancels that to below the last bit of its state.)
+// nil: the prediction misses a millimetre of drag over the window, and the satellite's scale-height
+// correction of the sampled density along its own altitude cancels that to below the last bit of its state.)
 TEST(SingleProcessRun, WindowedSamplingAddsAlmostNothingToTheCouplingError) {
   const Scenario one = load_scenario_text(pair_yaml(1.0, 5500), "inline");
   const auto cont = run_single_process(one, CouplingMode::kContinuous);
@@ -88,9 +88,9 @@ TEST(SingleProcessRun, WindowedSamplingAddsAlmostNothingToTheCouplingError) {
   }
 }
 
-// A satellite with magnetometers and magnetorquers (the wheels survey): the field it is sent is evaluated at the
-// predicted position, a millimetre from its own at most: the attitude differs in its last bits (the digests
-// differ), the orbit not measurably (0 m here).
+// A satellite with magnetometers and magnetorquers (the wheels survey): the field it is sent is evaluated at
+// the predicted position, a millimetre from its own at most: the attitude differs in its last bits (the
+// digests differ), the orbit not measurably (0 m here).
 TEST(SingleProcessRun, WindowedSamplingOfAnAdcsSatelliteStaysWithinMicrometres) {
   ScenarioOverrides o;
   o.duration_s = 3000;
