@@ -18,7 +18,7 @@ inline constexpr int kStreamDepth = 1000;
 // How often a stream writer announces what it holds (RTPS heartbeat) while samples are unacknowledged; its
 // readers answer each one (ACKNACK). Every sample is pushed when written, so the heartbeat only paces the
 // repair of a sample lost on a full shared-memory port and the acknowledgements a writer waits for before it
-// leaves. 20 ms made heartbeats and acknowledgements 75–85 % of all the messages of a 64-satellite run
+// leaves. 20 ms made heartbeats and acknowledgements most of the messages of a slow 64-satellite run
 // (docs/benchmark.md "Scale"); the ports and the recorder's lead below are sized so that nothing is lost.
 inline constexpr std::chrono::milliseconds kStreamHeartbeatPeriod{200};
 
