@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
 
 #include "cli_process.h"
 #include "scenario/scenario_loader.h"
@@ -63,6 +66,39 @@ TEST(MultiProcessRun, PacedRunKeepsToRealTimeFactor) {
   const double speed = s["sim_seconds_per_wall_second"].get<double>();
   EXPECT_GT(speed, 80);
   EXPECT_LT(speed, 110);
+}
+
+// The environment's window (run.environment_window_steps) changes what a satellite with magnetometers and
+// magnetorquers is sent in the last bits: every window — one sample per step, the default, and one that does
+// not divide the run — gives the digest of the single-process reference sampling the same way.
+TEST(MultiProcessRun, EveryEnvironmentWindowAgreesWithTheReference) {
+  std::ifstream in(std::string(CS_SOURCE_DIR) + "/scenarios/wheels-survey-600km.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::map<int, std::string> digests;
+  for (int w : {1, 7, 10}) {
+    std::string yaml = text.str();
+    const auto at = yaml.find("\nrun:\n");
+    ASSERT_NE(at, std::string::npos);
+    yaml.insert(at + 6, "  environment_window_steps: " + std::to_string(w) + "\n");
+    const std::string dir = temp_dir("window-" + std::to_string(w));
+    const std::string file = dir + "/survey.yaml";
+    std::ofstream(file) << yaml;
+    CliRun r = run_cli({"run", file, "--out", dir + "/run", "--quiet", "--duration", "300", "--domain",
+                        std::to_string(140 + w)},
+                       dir + "/cli.log", 180);
+    ASSERT_EQ(r.exit_code, 0) << read_file(dir + "/cli.log");
+    const auto summary = read_json(dir + "/run/summary.json");
+    ScenarioOverrides ov;
+    ov.duration_s = 300;
+    const Scenario sc = load_scenario(file, ov);
+    ASSERT_EQ(sc.run.environment_window_steps, w);
+    EXPECT_EQ(summary["state_digest"].get<std::string>(),
+              run_single_process(sc, CouplingMode::kLockStep).state_digest)
+        << "window " << w;
+    digests[w] = summary["state_digest"].get<std::string>();
+  }
+  EXPECT_NE(digests[1], digests[10]);  // the window really is used
 }
 
 }  // namespace
