@@ -33,7 +33,7 @@ using Clock = std::chrono::steady_clock;
 // Matches, grants and signals wake the environment at once (its samples go out from its reader's listener);
 // besides, it looks again this often.
 constexpr std::chrono::milliseconds kPoll{1000};
-// Every satellite's state of a step reaches the environment at about the same time, with the
+// Every satellite's request of a window reaches the environment at about the same time, with the
 // acknowledgements of its sample writers: at 256 satellites several hundred messages at once, more than
 // Fast DDS's default shared-memory port of 512 holds without a sender dropping one and repairing it.
 constexpr std::uint32_t kPortQueueCapacity = 8192;
@@ -55,14 +55,15 @@ class EnvironmentService : public fdds::DataReaderListener {
           d.writer(sample_topic, dds::stream_writer_qos(), dds::satellite_partition(o.run_id, s.id));
     }
     const int n = static_cast<int>(sc.satellites.size());
-    state_reader_ = d.reader(d.topic<constellation::SatelliteStatePubSubType>(dds::kEnvironmentRequestTopic),
-                             dds::stream_reader_qos(n), "", this);
+    request_reader_ =
+        d.reader(d.topic<constellation::SatelliteStatePubSubType>(dds::kEnvironmentRequestTopic),
+                 dds::stream_reader_qos(n), "", this);
     waitset_.attach_condition(node_.wake());
     rc_cond_ = &node_.run_control_reader()->get_statuscondition();
     rc_cond_->set_enabled_statuses(fdds::StatusMask::data_available()
                                    << fdds::StatusMask::subscription_matched());
     waitset_.attach_condition(*rc_cond_);
-    match_cond_ = &state_reader_->get_statuscondition();
+    match_cond_ = &request_reader_->get_statuscondition();
     match_cond_->set_enabled_statuses(fdds::StatusMask::subscription_matched());
     waitset_.attach_condition(*match_cond_);
     for (auto& [id, w] : sample_writers_) {
@@ -75,7 +76,7 @@ class EnvironmentService : public fdds::DataReaderListener {
 
   void wake() { node_.trigger_wake(); }
 
-  // The state reader's listener consumes its matching status: wake the start-up wait from here.
+  // The request reader's listener consumes its matching status: wake the start-up wait from here.
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus&) override {
     node_.trigger_wake();
   }
@@ -165,7 +166,7 @@ class EnvironmentService : public fdds::DataReaderListener {
  private:
   bool all_matched() {
     fdds::SubscriptionMatchedStatus sm;
-    state_reader_->get_subscription_matched_status(sm);
+    request_reader_->get_subscription_matched_status(sm);
     if (sm.current_count < static_cast<int>(sc_.satellites.size())) return false;
     // Each satellite's samples are read by that satellite and, when recording, by the recorder: both must
     // be matched on this side before the first sample goes out. The streams are transient-local, so a
@@ -195,8 +196,8 @@ class EnvironmentService : public fdds::DataReaderListener {
   std::map<std::string, fdds::DataWriter*> sample_writers_;
   std::uint64_t window_ = 1;  // run.environment_window_steps
   std::map<std::string, dds::StepSequence>
-      steps_;  // per satellite: the next request expected (every window_)
-  fdds::DataReader* state_reader_ = nullptr;
+      steps_;                                   // per satellite: the next request expected (every window_)
+  fdds::DataReader* request_reader_ = nullptr;  // cs/environment_request
   fdds::WaitSet waitset_;
   fdds::StatusCondition* rc_cond_ = nullptr;
   fdds::StatusCondition* match_cond_ = nullptr;
