@@ -56,6 +56,18 @@ fdds::DataReaderQos stream_reader_qos(int max_instances) {
   return q;
 }
 
+fdds::DataWriterQos window_writer_qos() {
+  fdds::DataWriterQos q = stream_writer_qos();
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  return q;
+}
+
+fdds::DataReaderQos window_reader_qos(int max_instances) {
+  fdds::DataReaderQos q = stream_reader_qos(max_instances);
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  return q;
+}
+
 fdds::DataWriterQos latched_writer_qos(bool keep_all) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;

@@ -45,6 +45,11 @@ static_assert(2 * kRecorderMaxLeadSteps < kStreamDepth, "the recorder's lead mus
 
 eprosima::fastdds::dds::DataWriterQos stream_writer_qos();
 eprosima::fastdds::dds::DataReaderQos stream_reader_qos(int max_instances);
+// The stream profile for messages whose size varies up to a large bound (a window of environment samples, up
+// to 100 of them): history memory sized to each message and reused, not preallocated at the type's maximum
+// (≈ 20 kB × the writer's 1000-deep history per satellite).
+eprosima::fastdds::dds::DataWriterQos window_writer_qos();
+eprosima::fastdds::dds::DataReaderQos window_reader_qos(int max_instances);
 
 // keep_all: every sample is kept for late joiners (grants); otherwise the last one per instance.
 eprosima::fastdds::dds::DataWriterQos latched_writer_qos(bool keep_all);

@@ -46,6 +46,25 @@ std::string non_finite_field(const constellation::EnvironmentSample& s) {
                            {"kp", std::isfinite(s.kp())}});
 }
 
+std::string malformed_window(const constellation::EnvironmentSampleWindow& w, std::uint64_t window_steps) {
+  const std::uint64_t W = window_steps < 1 ? 1 : window_steps;
+  const auto& samples = w.samples();
+  if (w.step() % W != 0)
+    return "window starts at step " + std::to_string(w.step()) + ", not a multiple of " + std::to_string(W);
+  if (samples.empty() || samples.size() > W)
+    return "window of " + std::to_string(samples.size()) + " samples (1.." + std::to_string(W) + " expected)";
+  for (std::size_t j = 0; j < samples.size(); ++j) {
+    const std::string which = "sample " + std::to_string(j);
+    if (samples[j].sat_id() != w.sat_id())
+      return which + " is for satellite \"" + samples[j].sat_id().to_string() + "\"";
+    if (samples[j].step() != w.step() + j)
+      return which + " is of step " + std::to_string(samples[j].step()) + ", expected " +
+             std::to_string(w.step() + j);
+    if (std::string why = non_finite_field(samples[j]); !why.empty()) return which + ": " + why;
+  }
+  return "";
+}
+
 std::string non_finite_field(const constellation::RelativeState& s) {
   return first_non_finite({{"t_s", std::isfinite(s.t_s())},
                            {"r_lvlh_m", finite(s.r_lvlh_m())},

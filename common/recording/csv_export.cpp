@@ -4,8 +4,10 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <string>
 #include <stdexcept>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "recording/field_units.h"
@@ -13,15 +15,50 @@
 namespace cs::recording {
 namespace {
 
+// One CSV row: (column path, value) in declaration order.
+using Row = std::vector<std::pair<std::string, const FieldValue*>>;
+
+// The rows of a message. One, with every field — except for a message that carries the samples of several
+// steps: a top-level sequence of structs whose elements have their own `step` (EnvironmentSampleWindow's
+// `samples`). It gives a row per element with the element's fields (which carry their own key and step), so
+// that such a topic reads as one row per step whatever its window.
+std::vector<Row> rows_of(const DecodedMessage& m) {
+  std::string seq;  // "samples" when the message is written a row per element
+  for (const auto& f : m.fields) {
+    const auto open = f.path.find('[');
+    if (open == std::string::npos || open == 0 || f.path.find('.') < open) continue;
+    const auto close = f.path.find(']', open);
+    if (close != std::string::npos && f.path.compare(close + 1, std::string::npos, ".step") == 0) {
+      seq = f.path.substr(0, open);
+      break;
+    }
+  }
+  if (seq.empty()) {
+    Row r;
+    for (const auto& f : m.fields) r.emplace_back(f.path, &f);
+    return {r};
+  }
+  std::vector<Row> rows;
+  const std::string prefix = seq + "[";
+  for (const auto& f : m.fields) {
+    if (f.path.compare(0, prefix.size(), prefix) != 0) continue;  // the window's own key and step
+    const auto close = f.path.find(']', prefix.size());
+    const auto i = static_cast<std::size_t>(std::stoul(f.path.substr(prefix.size(), close - prefix.size())));
+    if (rows.size() <= i) rows.resize(i + 1);
+    rows[i].emplace_back(f.path.substr(close + 2), &f);
+  }
+  return rows;
+}
+
 // Ordered column list that grows as longer sequences appear, keeping declaration order.
 class ColumnSet {
  public:
-  void add(const DecodedMessage& m) {
+  void add(const Row& row) {
     std::size_t pos = 0;
-    for (const auto& f : m.fields) {
-      auto it = index_.find(f.path);
+    for (const auto& [path, value] : row) {
+      auto it = index_.find(path);
       if (it == index_.end()) {
-        cols_.insert(cols_.begin() + static_cast<long>(pos), f.path);
+        cols_.insert(cols_.begin() + static_cast<long>(pos), path);
         reindex();
         ++pos;
       } else {
@@ -80,7 +117,7 @@ CsvExportResult export_csv(const std::string& recording, const std::string& dir,
             result.skipped_topics[t.channel->topic] = t.problem;
             return;
           }
-          columns[t.channel->topic].add(*d);
+          for (const Row& r : rows_of(*d)) columns[t.channel->topic].add(r);
         },
         topics);
   }
@@ -105,13 +142,15 @@ CsvExportResult export_csv(const std::string& recording, const std::string& dir,
         if (d == nullptr || t.channel == nullptr) return;
         const std::string& topic = t.channel->topic;
         const ColumnSet& cols = columns.at(topic);
-        row.assign(cols.columns().size(), std::string());
-        for (const auto& f : d->fields) row[cols.index_of(f.path)] = csv_cell(f.to_text());
         std::ofstream& o = *out.at(topic);
-        o << m.log_time_ns;
-        for (const auto& c : row) o << ',' << c;
-        o << '\n';
-        ++result.rows_of_topic[topic];
+        for (const Row& r : rows_of(*d)) {
+          row.assign(cols.columns().size(), std::string());
+          for (const auto& [path, value] : r) row[cols.index_of(path)] = csv_cell(value->to_text());
+          o << m.log_time_ns;
+          for (const auto& c : row) o << ',' << c;
+          o << '\n';
+          ++result.rows_of_topic[topic];
+        }
       },
       topics);
   for (auto& [topic, f] : out) {

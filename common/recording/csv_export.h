@@ -1,5 +1,7 @@
 // Export of a recording to CSV: one file per topic (topic name with '/' as '_'), first column log_time_ns,
-// then every IDL field flattened ("r_eci_m[0] (m)", "failures[1].sat_id"), units from the field names.
+// then every IDL field flattened ("r_eci_m[0] (m)", "failures[1].sat_id"), units from the field names. A
+// message that carries several steps (a window of environment samples) gives a row per step, each with the
+// window message's log time.
 #pragma once
 #include <cstdint>
 #include <map>

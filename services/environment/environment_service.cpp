@@ -49,10 +49,11 @@ class EnvironmentService : public fdds::DataReaderListener {
     auto& d = node_.dds();
     model_writer_ = d.writer(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
                              dds::latched_writer_qos(false));
-    auto* sample_topic = d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic);
+    auto* sample_topic =
+        d.topic<constellation::EnvironmentSampleWindowPubSubType>(dds::kEnvironmentSampleTopic);
     for (const auto& s : sc.satellites) {
       sample_writers_[s.id] =
-          d.writer(sample_topic, dds::stream_writer_qos(), dds::satellite_partition(o.run_id, s.id));
+          d.writer(sample_topic, dds::window_writer_qos(), dds::satellite_partition(o.run_id, s.id));
     }
     const int n = static_cast<int>(sc.satellites.size());
     request_reader_ =
@@ -82,7 +83,7 @@ class EnvironmentService : public fdds::DataReaderListener {
   }
 
   // Reader listener: a satellite's request (its state of a window's first step) answered at once with the
-  // window's samples.
+  // window's samples, in one message.
   void on_data_available(fdds::DataReader* reader) override {
     std::lock_guard<std::mutex> lock(mutex_);
     constellation::SatelliteState st;
@@ -117,15 +118,19 @@ class EnvironmentService : public fdds::DataReaderListener {
       const StateVector s{dds::to_vec3(st.r_eci_m()), dds::to_vec3(st.v_eci_m_s())};
       const auto samples =
           sample_window(models_, s, st.t_s(), sc_.step_s, window_length(st.step(), w, sc_.steps()));
-      sample_msg_.sat_id(st.sat_id());
+      window_msg_.sat_id(st.sat_id());
+      window_msg_.step(st.step());
+      window_msg_.samples().resize(samples.size());
       for (std::size_t j = 0; j < samples.size(); ++j) {
         const std::uint64_t k = st.step() + j;
-        sample_msg_.step(k);
-        sample_msg_.t_s(j == 0 ? st.t_s() : static_cast<double>(k) * sc_.step_s);
-        dds::fill_sample(samples[j], &sample_msg_);
-        it->second->write(&sample_msg_);
-        ++samples_written_;
+        constellation::EnvironmentSample& m = window_msg_.samples()[j];
+        m.sat_id(st.sat_id());
+        m.step(k);
+        m.t_s(j == 0 ? st.t_s() : static_cast<double>(k) * sc_.step_s);
+        dds::fill_sample(samples[j], &m);
       }
+      it->second->write(&window_msg_);
+      samples_written_ += samples.size();
     }
   }
 
@@ -203,7 +208,7 @@ class EnvironmentService : public fdds::DataReaderListener {
   fdds::StatusCondition* match_cond_ = nullptr;
   std::vector<fdds::StatusCondition*> writer_conds_;
   std::mutex mutex_;
-  constellation::EnvironmentSample sample_msg_;
+  constellation::EnvironmentSampleWindow window_msg_;
   std::uint64_t samples_written_ = 0;
 };
 

@@ -81,9 +81,9 @@ class RecorderService {
     for (const auto& s : sc.satellites) so.satellites.push_back(s.id);
     so.state_topic = dds::kSatelliteStateTopic;
     so.notify_every_steps = static_cast<std::uint64_t>(dds::recorder_lead_steps(sc.satellites.size()) / 4);
-    // The environment's requests: one per window (run.environment_window_steps).
-    so.stride_steps[dds::kEnvironmentRequestTopic] =
-        static_cast<std::uint64_t>(sc.run.environment_window_steps);
+    // The environment's requests and its windows of samples: one per window (run.environment_window_steps).
+    for (const char* t : {dds::kEnvironmentRequestTopic, dds::kEnvironmentSampleTopic})
+      so.stride_steps[t] = static_cast<std::uint64_t>(sc.run.environment_window_steps);
     if (sc.formation) {
       // formation_period_steps (formation/formation_commander.h), without linking the controller here.
       const auto n = static_cast<std::uint64_t>(

@@ -90,8 +90,8 @@ class SatelliteService : public fdds::DataReaderListener {
                                    dds::stream_writer_qos());
     }
     sample_reader_ =
-        d.reader(d.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
-                 dds::stream_reader_qos(1), dds::satellite_partition(o.run_id, o.sat_id), this);
+        d.reader(d.topic<constellation::EnvironmentSampleWindowPubSubType>(dds::kEnvironmentSampleTopic),
+                 dds::window_reader_qos(1), dds::satellite_partition(o.run_id, o.sat_id), this);
     formation_ = std::make_unique<FormationLink>(sc, node_, dds_, this);
     if (node_options(sc, o).journal) open_journal(o);
     model_reader_ = d.reader(d.topic<constellation::EnvironmentModelPubSubType>(dds::kEnvironmentModelTopic),
@@ -217,25 +217,45 @@ class SatelliteService : public fdds::DataReaderListener {
 
   // The environment's sample for this satellite, once per step not yet integrated, finite: a forged or
   // repeated one would change the physics, a NaN would poison the state.
+  // A window's samples arrive in one message: it is taken whole or rejected whole.
   void drain_samples() {
-    constellation::EnvironmentSample s;
     fdds::SampleInfo info;
-    while (sample_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+    while (sample_reader_->take_next_sample(&window_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      const InputVerdict v = node_.verdict_on_environment_sample(s.step());
-      if (v == InputVerdict::kJournaled) continue;  // a restart: the journal holds the steps before its mark
-      const std::string step = std::to_string(s.step());
+      const auto& samples = window_.samples();
       std::string why = dds::wrong_sender(dds_.sender_of(info), "environment");
-      if (why.empty() && s.sat_id().to_string() != spec_.id)
-        why = "for satellite \"" + s.sat_id().to_string() + "\"";
-      if (why.empty() && v == InputVerdict::kIntegrated) why = "step " + step + " already integrated";
-      if (why.empty() && v == InputVerdict::kBeyondEnd) why = "step " + step + " past the end";
-      if (why.empty() && v == InputVerdict::kRepeat) why = "a second sample for step " + step;
-      if (why.empty()) why = dds::non_finite_field(s);
-      if (why.empty()) {
-        node_.push_environment_sample(s.step(), dds::from_msg(s));
-      } else {
-        dds_.reject_sample(dds::kEnvironmentSampleTopic, why, s.step(), s.t_s());
+      if (why.empty() && window_.sat_id().to_string() != spec_.id)
+        why = "for satellite \"" + window_.sat_id().to_string() + "\"";
+      if (why.empty()) why = dds::malformed_window(window_, window_steps_);
+      bool any_new = false;
+      for (std::size_t j = 0; why.empty() && j < samples.size(); ++j) {
+        const std::string step = std::to_string(samples[j].step());
+        switch (node_.verdict_on_environment_sample(samples[j].step())) {
+          case InputVerdict::kNew:
+            any_new = true;
+            break;
+          case InputVerdict::kJournaled:  // a restart: the journal holds the steps before its mark
+            break;
+          case InputVerdict::kIntegrated:
+            why = "step " + step + " already integrated";
+            break;
+          case InputVerdict::kBeyondEnd:
+            why = "step " + step + " past the end";
+            break;
+          default:
+            why = "a second sample for step " + step;
+            break;
+        }
+      }
+      if (why.empty() && !any_new) continue;  // a restart: every step of the window is journaled
+      if (!why.empty()) {
+        dds_.reject_sample(dds::kEnvironmentSampleTopic, why, window_.step(),
+                           samples.empty() ? 0.0 : samples.front().t_s());
+        continue;
+      }
+      for (const auto& s : samples) {
+        if (node_.verdict_on_environment_sample(s.step()) == InputVerdict::kNew)
+          node_.push_environment_sample(s.step(), dds::from_msg(s));
       }
     }
   }
@@ -464,6 +484,8 @@ class SatelliteService : public fdds::DataReaderListener {
       nullptr;  // the states the environment answers (kEnvironmentRequestTopic)
   fdds::DataWriter* telemetry_writer_ = nullptr;
   fdds::DataReader* sample_reader_ = nullptr;
+  constellation::EnvironmentSampleWindow window_;  // the last window taken (drain_samples)
+  const std::uint64_t window_steps_ = static_cast<std::uint64_t>(sc_.run.environment_window_steps);
   fdds::DataReader* model_reader_ = nullptr;
   std::unique_ptr<FormationLink> formation_;
   fdds::WaitSet waitset_;

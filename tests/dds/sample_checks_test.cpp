@@ -46,6 +46,37 @@ TEST(SampleChecks, EnvironmentSampleFields) {
   EXPECT_EQ(non_finite_field(e), "non-finite kp");
 }
 
+constellation::EnvironmentSampleWindow window_of(const std::string& sat, std::uint64_t first, std::size_t n) {
+  constellation::EnvironmentSampleWindow w;
+  w.sat_id(sat);
+  w.step(first);
+  for (std::size_t j = 0; j < n; ++j) {
+    constellation::EnvironmentSample e;
+    e.sat_id(sat);
+    e.step(first + j);
+    w.samples().push_back(e);
+  }
+  return w;
+}
+
+TEST(SampleChecks, AWindowOfSamplesIsWholeAndInOrder) {
+  EXPECT_EQ(malformed_window(window_of("a", 20, 10), 10), "");
+  EXPECT_EQ(malformed_window(window_of("a", 30, 3), 10), "");  // the run's last, shorter window
+  EXPECT_EQ(malformed_window(window_of("a", 7, 1), 1), "");     // W = 1: one sample per step
+  EXPECT_EQ(malformed_window(window_of("a", 25, 10), 10), "window starts at step 25, not a multiple of 10");
+  EXPECT_EQ(malformed_window(window_of("a", 20, 0), 10), "window of 0 samples (1..10 expected)");
+  EXPECT_EQ(malformed_window(window_of("a", 20, 11), 10), "window of 11 samples (1..10 expected)");
+  auto w = window_of("a", 20, 10);
+  w.samples()[3].step(24);
+  EXPECT_EQ(malformed_window(w, 10), "sample 3 is of step 24, expected 23");
+  w = window_of("a", 20, 10);
+  w.samples()[9].sat_id("b");
+  EXPECT_EQ(malformed_window(w, 10), "sample 9 is for satellite \"b\"");
+  w = window_of("a", 20, 10);
+  w.samples()[5].density_kg_m3(kNaN);
+  EXPECT_EQ(malformed_window(w, 10), "sample 5: non-finite density_kg_m3");
+}
+
 TEST(SampleChecks, FormationMessages) {
   constellation::RelativeState r;
   EXPECT_EQ(non_finite_field(r), "");

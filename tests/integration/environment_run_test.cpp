@@ -34,18 +34,22 @@ TEST(EnvironmentRun, AeroFullSimulationShowsDensityVariationAndJ2Swing) {
   f.for_each([&](const recording::ChannelType& t, const recording::McapMessageView&,
                  const recording::DecodedMessage* d) {
     if (d == nullptr || d->find("sat_id") == nullptr || d->find("sat_id")->s != "chief") return;
-    if (t.channel->topic == dds::kEnvironmentSampleTopic) {
-      const double rho = d->find("density_kg_m3")->d;
-      rho_lo = std::min(rho_lo, rho);
-      rho_hi = std::max(rho_hi, rho);
-      const double b =
-          std::hypot(d->find("b_eci_T[0]")->d, d->find("b_eci_T[1]")->d, d->find("b_eci_T[2]")->d);
-      b_lo = std::min(b_lo, b);
-      b_hi = std::max(b_hi, b);
-      const double ill = d->find("illumination")->d;
-      if (ill > 0 && ill < 1) ++penumbra;
-      if (ill == 0) ++umbra;
-      EXPECT_EQ(d->find("f107_sfu")->d, 125.0);
+    if (t.channel->topic == dds::kEnvironmentSampleTopic) {  // a window of samples
+      for (int j = 0; d->find("samples[" + std::to_string(j) + "].step") != nullptr; ++j) {
+        auto field = [&](const std::string& name) {
+          return d->find("samples[" + std::to_string(j) + "]." + name)->d;
+        };
+        const double rho = field("density_kg_m3");
+        rho_lo = std::min(rho_lo, rho);
+        rho_hi = std::max(rho_hi, rho);
+        const double b = std::hypot(field("b_eci_T[0]"), field("b_eci_T[1]"), field("b_eci_T[2]"));
+        b_lo = std::min(b_lo, b);
+        b_hi = std::max(b_hi, b);
+        const double ill = field("illumination");
+        if (ill > 0 && ill < 1) ++penumbra;
+        if (ill == 0) ++umbra;
+        EXPECT_EQ(field("f107_sfu"), 125.0);
+      }
     } else if (t.channel->topic == dds::kSatelliteStateTopic) {
       const double rr =
           std::hypot(d->find("r_eci_m[0]")->d, d->find("r_eci_m[1]")->d, d->find("r_eci_m[2]")->d);

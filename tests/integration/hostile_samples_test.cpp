@@ -44,8 +44,9 @@ struct Rogue {
     // States where the environment reads them: its requests (a state of a window's first step).
     state = p->writer(p->topic<constellation::SatelliteStatePubSubType>(dds::kEnvironmentRequestTopic),
                       dds::stream_writer_qos());
-    sample = p->writer(p->topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic),
-                       dds::stream_writer_qos(), dds::satellite_partition(run_id, "alpha"));
+    sample =
+        p->writer(p->topic<constellation::EnvironmentSampleWindowPubSubType>(dds::kEnvironmentSampleTopic),
+                  dds::window_writer_qos(), dds::satellite_partition(run_id, "alpha"));
     grant = p->writer(p->topic<constellation::RunControlPubSubType>(dds::kRunControlTopic),
                       dds::latched_writer_qos(true));
     status = p->writer(p->topic<constellation::ProcessStatusPubSubType>(dds::kProcessStatusTopic),
@@ -77,14 +78,23 @@ void attack(Rogue& r, const std::string& run_id, std::uint64_t k) {
   r.state->write(&st);
   st = state_of("alpha", k + 1, 7.2e6);  // alpha's key, a plausible next step: a forged state
   r.state->write(&st);
-  for (std::uint64_t s : {k + 2, k + 3, k}) {  // samples alpha does not have yet, and one it has used
-    constellation::EnvironmentSample e;
-    e.sat_id("alpha");
-    e.step(s);
-    e.t_s(static_cast<double>(s));
-    e.density_kg_m3(s == k + 3 ? kNaN : 1e-3);  // a thousand times the real density, or NaN
-    e.sun_dir_eci({1, 0, 0});
-    r.sample->write(&e);
+  // Windows of samples (W = 10): two alpha does not have yet (a thousand times the real density; a NaN in
+  // one sample), one it has used, and one that does not start at a window's first step.
+  const std::uint64_t w = k / 10 * 10;
+  for (std::uint64_t first : {w + 10, w + 20, w - 10, w + 3}) {
+    constellation::EnvironmentSampleWindow win;
+    win.sat_id("alpha");
+    win.step(first);
+    for (std::uint64_t s = first; s < first + 10; ++s) {
+      constellation::EnvironmentSample e;
+      e.sat_id("alpha");
+      e.step(s);
+      e.t_s(static_cast<double>(s));
+      e.density_kg_m3(first == w + 20 && s == first + 4 ? kNaN : 1e-3);
+      e.sun_dir_eci({1, 0, 0});
+      win.samples().push_back(e);
+    }
+    r.sample->write(&win);
   }
   constellation::RunControl g;  // a grant of everything at once, with the next numbers
   g.run_id(run_id);

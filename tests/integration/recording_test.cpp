@@ -29,6 +29,7 @@ struct RecordingContent {
   std::map<std::string, std::uint64_t> per_topic;
   std::map<std::string, std::vector<std::uint64_t>> state_steps;  // satellite -> steps in arrival order
   std::map<std::string, std::vector<double>> last_r;              // satellite -> r_eci_m of its last state
+  std::uint64_t environment_samples = 0;  // inside the windows of cs/environment_sample
   recording::McapReadReport report;
 };
 
@@ -39,6 +40,12 @@ RecordingContent read_recording(const std::string& path) {
                             const recording::DecodedMessage* d) {
     ASSERT_NE(t.channel, nullptr);
     ++c.per_topic[t.channel->topic];
+    if (t.channel->topic == dds::kEnvironmentSampleTopic && d != nullptr) {
+      for (std::uint64_t j = 0; d->find("samples[" + std::to_string(j) + "].step") != nullptr; ++j) {
+        EXPECT_EQ(d->find("samples[" + std::to_string(j) + "].step")->u, d->find("step")->u + j);
+        ++c.environment_samples;
+      }
+    }
     if (t.channel->topic != dds::kSatelliteStateTopic || d == nullptr) return;
     const std::string sat = d->find("sat_id")->s;
     c.state_steps[sat].push_back(d->find("step")->u);
@@ -73,10 +80,11 @@ TEST(Recording, CountsAreExactFor16SatellitesOverOneOrbit) {
   const RecordingContent c = read_recording(out + "/recording.mcap");
   EXPECT_TRUE(c.report.has_summary && c.report.has_footer && !c.report.truncated);
   EXPECT_EQ(c.per_topic.at(dds::kSatelliteStateTopic), n * (k + 1));  // steps 0..K
-  EXPECT_EQ(c.per_topic.at(dds::kEnvironmentSampleTopic), n * k);     // one per integrated step
   const auto window = static_cast<std::uint64_t>(sc.run.environment_window_steps);
-  EXPECT_EQ(c.per_topic.at(dds::kEnvironmentRequestTopic),
-            n * ((k + window - 1) / window));  // one per window
+  EXPECT_EQ(c.environment_samples, n * k);  // one per integrated step
+  // A request and a window of samples per window.
+  EXPECT_EQ(c.per_topic.at(dds::kEnvironmentSampleTopic), n * ((k + window - 1) / window));
+  EXPECT_EQ(c.per_topic.at(dds::kEnvironmentRequestTopic), n * ((k + window - 1) / window));
   EXPECT_EQ(c.per_topic.at(dds::kEnvironmentModelTopic), 1u);
   EXPECT_EQ(c.per_topic.at(dds::kEventTopic), 0u);
   // Grant windows of the recorder's lead, then the end of the run.

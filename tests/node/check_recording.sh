@@ -173,7 +173,9 @@ def check_run(name, label):
                 f"and re-encode to the recorded bytes")
     cs, ci = d["counts"]["stream"], d["counts"]["indexed"]
     check(cs == ci, f"{label}: McapStreamReader and McapIndexedReader read the same messages per topic", f"{cs} vs {ci}")
-    want = {"cs/satellite_state": nsat * (steps + 1), "cs/environment_sample": nsat * steps, "cs/environment_model": 1}
+    window = 10  # run.environment_window_steps of scenarios/default.yaml (its default): one message per window
+    want = {"cs/satellite_state": nsat * (steps + 1), "cs/environment_sample": nsat * -(-steps // window),
+            "cs/environment_model": 1}
     for t, n in want.items():
         check(cs.get(t) == n, f"{label}: {t}: {cs.get(t)} messages, expected {n}")
     check(cs == per_topic, f"{label}: per-topic counts equal summary.json recording.messages_per_topic", f"{cs} vs {per_topic}")

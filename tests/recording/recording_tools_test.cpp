@@ -9,7 +9,9 @@
 
 #include "AdcsTelemetryPubSubTypes.h"
 #include "EnvironmentModelPubSubTypes.h"
+#include "EnvironmentSamplePubSubTypes.h"
 #include "RelativeStatePubSubTypes.h"
+#include "RunControlPubSubTypes.h"
 #include "SatelliteStatePubSubTypes.h"
 #include "embedded_idl.h"
 #include "generated_payload.h"
@@ -163,6 +165,61 @@ TEST(CsvExport, ColumnsUnitsValuesAndGrowingSequences) {
   // Only the topics asked for.
   const CsvExportResult only = export_csv(rec, dir + "/only", {"cs/environment_model"});
   EXPECT_EQ(only.file_of_topic.size(), 1u);
+  std::filesystem::remove_all(dir);
+}
+
+// A window of environment samples (one message, several steps) is exported a row per step with the sample's
+// columns; a grant's sequence of failures (structs without a step) stays in its one row.
+TEST(CsvExport, AWindowOfSamplesIsARowPerStep) {
+  const std::string dir = temp("csv-window");
+  const std::string path = dir + "/w.mcap";
+  {
+    McapWriter w(path, McapWriterOptions{});
+    auto channel = [&](const std::string& type, const std::string& topic) {
+      const auto s = w.add_schema(type, "omgidl", *idl_text_for_type(type));
+      return w.add_channel(s, topic, "cdr", {{"dds.type_name", type}});
+    };
+    const auto es = channel("constellation::EnvironmentSampleWindow", "cs/environment_sample");
+    const auto rc = channel("constellation::RunControl", "cs/run_control");
+    std::uint32_t seq = 0;
+    for (const std::uint64_t first : {0ull, 10ull}) {
+      constellation::EnvironmentSampleWindow win;
+      win.sat_id("a");
+      win.step(first);
+      for (std::uint64_t k = first; k < std::min<std::uint64_t>(first + 10, 13); ++k) {
+        constellation::EnvironmentSample e;
+        e.sat_id("a");
+        e.step(k);
+        e.density_kg_m3(1e-11 * static_cast<double>(k + 1));
+        win.samples().push_back(e);
+      }
+      Bytes b = serialize<constellation::EnvironmentSampleWindowPubSubType>(win);
+      w.write_message(es, seq++, first * 1000000000ull, first * 1000000000ull, b.data(), b.size());
+    }
+    constellation::RunControl g;
+    g.failures().resize(2);
+    g.failures()[1].sat_id("b");
+    Bytes b = serialize<constellation::RunControlPubSubType>(g);
+    w.write_message(rc, seq++, 0, 0, b.data(), b.size());
+    w.close();
+  }
+  const CsvExportResult r = export_csv(path, dir + "/csv");
+  EXPECT_EQ(r.rows_of_topic.at("cs/environment_sample"), 13u);
+  const auto s = lines(dir + "/csv/" + csv_file_name("cs/environment_sample"));
+  ASSERT_EQ(s.size(), 14u);
+  EXPECT_EQ(s[0].substr(0, 42), "log_time_ns,sat_id,step,t_s (s),density_kg");
+  EXPECT_EQ(s[0].find("samples"), std::string::npos) << s[0];
+  std::vector<std::string> cells;
+  std::istringstream row(s[12]);  // step 11: the second window's second sample, at that window's log time
+  for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+  ASSERT_GE(cells.size(), 5u);
+  EXPECT_EQ(cells[0], "10000000000");
+  EXPECT_EQ(cells[1], "a");
+  EXPECT_EQ(cells[2], "11");
+  EXPECT_EQ(std::stod(cells[4]), 12e-11);
+  EXPECT_EQ(r.rows_of_topic.at("cs/run_control"), 1u);
+  const auto g = lines(dir + "/csv/" + csv_file_name("cs/run_control"));
+  EXPECT_NE(g[0].find("failures[1].sat_id"), std::string::npos) << g[0];
   std::filesystem::remove_all(dir);
 }
 

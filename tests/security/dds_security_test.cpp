@@ -67,9 +67,9 @@ struct Tally {
   }
 };
 std::string requester_of(const constellation::FailureRequest& q) { return q.requester().to_string(); }
-std::string satellite_of(const constellation::EnvironmentSample& e) { return e.sat_id().to_string(); }
+std::string satellite_of(const constellation::EnvironmentSampleWindow& e) { return e.sat_id().to_string(); }
 using RequestTally = Tally<constellation::FailureRequest, requester_of>;
-using SampleTally = Tally<constellation::EnvironmentSample, satellite_of>;
+using SampleTally = Tally<constellation::EnvironmentSampleWindow, satellite_of>;
 
 void write_request(fdds::DataWriter* w, const std::string& run_id, const std::string& requester,
                    unsigned id) {
@@ -257,11 +257,11 @@ class Partitions : public ::testing::Test {
     sat_b_ = participant("satellite/b@", satellite_identity("b"));
     rec_ = participant("recorder-tap@", kRecorderIdentity);
     for (const char* s : {"a", "b"})
-      env_writers_[s] = env_->writer(sample_topic(*env_), dds::stream_writer_qos(), part(s));
-    reader_a_ = sat_a_->reader(sample_topic(*sat_a_), dds::stream_reader_qos(2), part("a"));
-    reader_b_ = sat_b_->reader(sample_topic(*sat_b_), dds::stream_reader_qos(2), part("b"));
+      env_writers_[s] = env_->writer(sample_topic(*env_), dds::window_writer_qos(), part(s));
+    reader_a_ = sat_a_->reader(sample_topic(*sat_a_), dds::window_reader_qos(2), part("a"));
+    reader_b_ = sat_b_->reader(sample_topic(*sat_b_), dds::window_reader_qos(2), part("b"));
     tap_ = rec_->subscriber_in({dds::run_partition(run_), dds::run_partition(run_) + ".sat.*"})
-               ->create_datareader(sample_topic(*rec_), dds::stream_reader_qos(2));
+               ->create_datareader(sample_topic(*rec_), dds::window_reader_qos(2));
     ASSERT_NE(tap_, nullptr);
     ASSERT_TRUE(wait_for(
         [&] {
@@ -276,16 +276,19 @@ class Partitions : public ::testing::Test {
                                                  run_);
   }
   static fdds::Topic* sample_topic(dds::RunParticipant& p) {
-    return p.topic<constellation::EnvironmentSamplePubSubType>(dds::kEnvironmentSampleTopic);
+    return p.topic<constellation::EnvironmentSampleWindowPubSubType>(dds::kEnvironmentSampleTopic);
   }
   std::string part(const std::string& sat) const { return dds::satellite_partition(run_, sat); }
 
   void write_samples(int n) {
     for (int i = 0; i < n; ++i) {
       for (auto& [sat, w] : env_writers_) {
-        constellation::EnvironmentSample s;
+        constellation::EnvironmentSampleWindow s;  // a window of one step
         s.sat_id(sat);
         s.step(static_cast<std::uint64_t>(step_));
+        s.samples().resize(1);
+        s.samples()[0].sat_id(sat);
+        s.samples()[0].step(static_cast<std::uint64_t>(step_));
         ASSERT_TRUE(w->write(&s));
       }
       ++step_;
@@ -367,7 +370,7 @@ const std::map<std::string, std::string>& type_of_topic() {
       {dds::kSatelliteStateTopic, "constellation::SatelliteState"},
       {dds::kEnvironmentRequestTopic, "constellation::SatelliteState"},
       {dds::kEnvironmentModelTopic, "constellation::EnvironmentModel"},
-      {dds::kEnvironmentSampleTopic, "constellation::EnvironmentSample"},
+      {dds::kEnvironmentSampleTopic, "constellation::EnvironmentSampleWindow"},
       {dds::kProcessStatusTopic, "constellation::ProcessStatus"},
       {dds::kEventTopic, "constellation::Event"},
       {dds::kRelativeStateTopic, "constellation::RelativeState"},
