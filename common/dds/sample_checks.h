@@ -19,8 +19,8 @@ std::string non_finite_field(const constellation::RelativeState& s);
 std::string non_finite_field(const constellation::AttitudeCommand& s);
 
 // A window of environment samples (EnvironmentSampleWindow) as the environment sends it: its first step a
-// multiple of `window_steps` (W), 1..W samples of its own satellite for steps step, step+1, ... in order, every
-// field finite. "" when so, else why not ("sample 3 is of step 17, expected 13").
+// multiple of `window_steps` (W), 1..W samples of its own satellite for steps step, step+1, ... in order,
+// every field finite. "" when so, else why not ("sample 3 is of step 17, expected 13").
 std::string malformed_window(const constellation::EnvironmentSampleWindow& w, std::uint64_t window_steps);
 
 // The sender (a process name of the run, "" when foreign) must be `owner`.

@@ -62,7 +62,7 @@ constellation::EnvironmentSampleWindow window_of(const std::string& sat, std::ui
 TEST(SampleChecks, AWindowOfSamplesIsWholeAndInOrder) {
   EXPECT_EQ(malformed_window(window_of("a", 20, 10), 10), "");
   EXPECT_EQ(malformed_window(window_of("a", 30, 3), 10), "");  // the run's last, shorter window
-  EXPECT_EQ(malformed_window(window_of("a", 7, 1), 1), "");     // W = 1: one sample per step
+  EXPECT_EQ(malformed_window(window_of("a", 7, 1), 1), "");    // W = 1: one sample per step
   EXPECT_EQ(malformed_window(window_of("a", 25, 10), 10), "window starts at step 25, not a multiple of 10");
   EXPECT_EQ(malformed_window(window_of("a", 20, 0), 10), "window of 0 samples (1..10 expected)");
   EXPECT_EQ(malformed_window(window_of("a", 20, 11), 10), "window of 11 samples (1..10 expected)");

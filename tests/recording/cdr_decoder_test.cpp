@@ -34,10 +34,10 @@
 #include "EventPubSubTypes.h"
 #include "FailureRequest.h"
 #include "FailureRequestPubSubTypes.h"
-#include "ProcessStatus.h"
-#include "ProcessStatusPubSubTypes.h"
 #include "FormationTelemetry.h"
 #include "FormationTelemetryPubSubTypes.h"
+#include "ProcessStatus.h"
+#include "ProcessStatusPubSubTypes.h"
 #include "RelativeState.h"
 #include "RelativeStatePubSubTypes.h"
 #include "RunControl.h"
@@ -541,41 +541,68 @@ TEST(CdrDecoder, EnvironmentModel) {
   }
 }
 
+constellation::EnvironmentSample environment_sample(int v, int j) {
+  constellation::EnvironmentSample s;
+  s.sat_id(text(std::size_t(v * 7 + 1) % 33, v));
+  s.step(999ULL * v + static_cast<unsigned>(j));
+  s.t_s(value(v, 0 + j));
+  s.density_kg_m3(value(v, 1 + j));
+  s.density_scale_height_m(value(v, 2 + j));
+  s.altitude_m(value(v, 3 + j));
+  for (int k = 0; k < 3; ++k) s.b_eci_T()[k] = value(v, 4 + k + j);
+  for (int k = 0; k < 3; ++k) s.sun_dir_eci()[k] = value(v, 7 + k + j);
+  s.in_eclipse((v + j) % 2 == 1);
+  s.illumination(value(v, 10 + j));
+  for (int k = 0; k < 3; ++k) s.wind_eci_m_s()[k] = value(v, 11 + k + j);
+  s.f107_sfu(value(v, 14 + j));
+  s.f81_sfu(value(v, 15 + j));
+  s.kp(value(v, 16 + j));
+  return s;
+}
+
+// prefix: "" for a sample on its own, "samples[3]." inside a window (only the top-level key is a key).
+void expect_sample(Expected& e, const std::string& prefix, const constellation::EnvironmentSample& s) {
+  e.s(prefix + "sat_id", s.sat_id().to_string(), prefix.empty())
+      .u(prefix + "step", IdlKind::kUInt64, s.step())
+      .d(prefix + "t_s", s.t_s())
+      .d(prefix + "density_kg_m3", s.density_kg_m3())
+      .d(prefix + "density_scale_height_m", s.density_scale_height_m())
+      .d(prefix + "altitude_m", s.altitude_m())
+      .dv(prefix + "b_eci_T", s.b_eci_T())
+      .dv(prefix + "sun_dir_eci", s.sun_dir_eci())
+      .u(prefix + "in_eclipse", IdlKind::kBool, s.in_eclipse())
+      .d(prefix + "illumination", s.illumination())
+      .dv(prefix + "wind_eci_m_s", s.wind_eci_m_s())
+      .d(prefix + "f107_sfu", s.f107_sfu())
+      .d(prefix + "f81_sfu", s.f81_sfu())
+      .d(prefix + "kp", s.kp());
+}
+
 TEST(CdrDecoder, EnvironmentSample) {
   for (int v = 0; v < kVariants; ++v) {
     SCOPED_TRACE(v);
-    constellation::EnvironmentSample s;
-    s.sat_id(text(std::size_t(v * 7 + 1) % 33, v));
-    s.step(999ULL * v);
-    s.t_s(value(v, 0));
-    s.density_kg_m3(value(v, 1));
-    s.density_scale_height_m(value(v, 2));
-    s.altitude_m(value(v, 3));
-    for (int k = 0; k < 3; ++k) s.b_eci_T()[k] = value(v, 4 + k);
-    for (int k = 0; k < 3; ++k) s.sun_dir_eci()[k] = value(v, 7 + k);
-    s.in_eclipse(v % 2 == 1);
-    s.illumination(value(v, 10));
-    for (int k = 0; k < 3; ++k) s.wind_eci_m_s()[k] = value(v, 11 + k);
-    s.f107_sfu(value(v, 14));
-    s.f81_sfu(value(v, 15));
-    s.kp(value(v, 16));
+    constellation::EnvironmentSample s = environment_sample(v, 0);
     Expected e;
-    e.s("sat_id", s.sat_id().to_string(), true)
-        .u("step", IdlKind::kUInt64, s.step())
-        .d("t_s", s.t_s())
-        .d("density_kg_m3", s.density_kg_m3())
-        .d("density_scale_height_m", s.density_scale_height_m())
-        .d("altitude_m", s.altitude_m())
-        .dv("b_eci_T", s.b_eci_T())
-        .dv("sun_dir_eci", s.sun_dir_eci())
-        .u("in_eclipse", IdlKind::kBool, s.in_eclipse())
-        .d("illumination", s.illumination())
-        .dv("wind_eci_m_s", s.wind_eci_m_s())
-        .d("f107_sfu", s.f107_sfu())
-        .d("f81_sfu", s.f81_sfu())
-        .d("kp", s.kp());
+    expect_sample(e, "", s);
     check<constellation::EnvironmentSamplePubSubType>("EnvironmentSample.idl",
                                                       "constellation::EnvironmentSample", s, e);
+  }
+}
+
+TEST(CdrDecoder, EnvironmentSampleWindowWithSequenceOfSamples) {
+  const int counts[] = {0, 1, 2, 3, 10, 100};
+  for (int v = 0; v < kVariants; ++v) {
+    SCOPED_TRACE(v);
+    constellation::EnvironmentSampleWindow w;
+    w.sat_id(text(std::size_t(v * 7 + 1) % 33, v));
+    w.step(999ULL * v);
+    for (int j = 0; j < counts[v % 6]; ++j) w.samples().push_back(environment_sample(v, j));
+    Expected e;
+    e.s("sat_id", w.sat_id().to_string(), true).u("step", IdlKind::kUInt64, w.step());
+    for (std::size_t j = 0; j < w.samples().size(); ++j)
+      expect_sample(e, "samples[" + std::to_string(j) + "].", w.samples()[j]);
+    check<constellation::EnvironmentSampleWindowPubSubType>("EnvironmentSample.idl",
+                                                            "constellation::EnvironmentSampleWindow", w, e);
   }
 }
 
@@ -651,12 +678,20 @@ TEST(CdrDecoder, FailureRequestAndDecision) {
 // Runs after the per-type tests (gtest keeps the order of a file): a new IDL struct needs a decode test.
 // The types the tests above decode (ctest runs every test in its own process, so the list is explicit; a
 // new IDL struct fails here until it gets its decode test and its name is added).
-const std::set<std::string> kTypesWithDecodeTests = {
-    "constellation::SatelliteState",  "constellation::RunControl",       "constellation::FailureCommand",
-    "constellation::ProcessStatus",   "constellation::AdcsTelemetry",    "constellation::RelativeState",
-    "constellation::Event",           "constellation::EnvironmentModel", "constellation::EnvironmentSample",
-    "constellation::AttitudeCommand", "constellation::FailureRequest",   "constellation::FailureDecision",
-    "constellation::FormationTelemetry"};
+const std::set<std::string> kTypesWithDecodeTests = {"constellation::SatelliteState",
+                                                     "constellation::RunControl",
+                                                     "constellation::FailureCommand",
+                                                     "constellation::ProcessStatus",
+                                                     "constellation::AdcsTelemetry",
+                                                     "constellation::RelativeState",
+                                                     "constellation::Event",
+                                                     "constellation::EnvironmentModel",
+                                                     "constellation::EnvironmentSample",
+                                                     "constellation::EnvironmentSampleWindow",
+                                                     "constellation::AttitudeCommand",
+                                                     "constellation::FailureRequest",
+                                                     "constellation::FailureDecision",
+                                                     "constellation::FormationTelemetry"};
 
 TEST(CdrDecoder, EveryIdlStructHasADecodeTest) {
   for (const auto& name : tested_structs()) EXPECT_TRUE(kTypesWithDecodeTests.count(name)) << name;
@@ -1027,6 +1062,7 @@ TEST(IdlFieldUnits, EveryIdlField) {
       {"role", ""},
       {"run_id", ""},
       {"sat_id", ""},
+      {"samples", ""},
       {"scenario_digest", ""},
       {"severity", ""},
       {"source", ""},
