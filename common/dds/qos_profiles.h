@@ -28,6 +28,14 @@ inline constexpr std::uint32_t kRecorderPortQueueCapacity = 65536;
 // Messages the recorder is sent per satellite and step, with a margin: state, environment sample, ADCS
 // telemetry, and formation traffic or events now and then.
 inline constexpr int kRecorderMessagesPerSatelliteStep = 4;
+// A satellite's shared-memory port. In Fast DDS 2.9 it also sets how many buffers the participant's own
+// segment may have in flight (SharedMemManager's max_allocations = its port_queue_capacity): a message the
+// recorder has not read yet holds one, and when none is free the sender reclaims the oldest one still queued
+// at a reader, which loses that message (a repair at the next heartbeat, and the recorder's reader scans
+// every sample after the hole at each take until it is filled). With Fast DDS's 512 and the recorder two
+// leads of 200 steps behind, a satellite with ADCS telemetry ran out: 10 satellites with full models ran at
+// 148x with steps of 6 s instead of 1,100x.
+inline constexpr std::uint32_t kSatellitePortQueueCapacity = 2048;
 inline constexpr int kRecorderMaxLeadSteps = 200;
 inline constexpr int kRecorderMinLeadSteps = 8;
 // With a recorder, the supervisor grants windows of this many steps and opens the next one only while the
@@ -35,11 +43,16 @@ inline constexpr int kRecorderMinLeadSteps = 8;
 // has not read (2 × lead × messages per step) fills at most half its port, and no stream writer ever drops a
 // sample the recorder has not acknowledged (2 × lead < kStreamDepth). A fixed 200 steps overflowed the port
 // at 64 satellites after 20–30 steps of backlog, and every overflow cost a repair round and a stall.
+// Likewise a satellite's messages the recorder has not read (2 × lead × messages per step) take at most 3/4
+// of the buffers of its segment (kSatellitePortQueueCapacity).
 inline int recorder_lead_steps(std::size_t satellites) {
   const auto n = static_cast<long>(std::max<std::size_t>(satellites, 1));
   const long by_port =
       static_cast<long>(kRecorderPortQueueCapacity) / (2 * 2 * kRecorderMessagesPerSatelliteStep * n);
-  return static_cast<int>(std::clamp<long>(by_port, kRecorderMinLeadSteps, kRecorderMaxLeadSteps));
+  const long by_sender =
+      static_cast<long>(kSatellitePortQueueCapacity) * 3 / (4 * 2 * kRecorderMessagesPerSatelliteStep);
+  return static_cast<int>(
+      std::clamp<long>(std::min(by_port, by_sender), kRecorderMinLeadSteps, kRecorderMaxLeadSteps));
 }
 static_assert(2 * kRecorderMaxLeadSteps < kStreamDepth, "the recorder's lead must fit the writers' history");
 

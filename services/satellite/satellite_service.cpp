@@ -74,7 +74,7 @@ class SatelliteService : public fdds::DataReaderListener {
       : sc_(sc),
         spec_(*sc.find(o.sat_id)),
         dds_(sc, {dds::satellite_process_name(o.sat_id), constellation::ROLE_SATELLITE, o.run_id,
-                  o.scenario_digest, o.generation, o.participant_id}),
+                  o.scenario_digest, o.generation, o.participant_id, dds::kSatellitePortQueueCapacity}),
         node_(sc, spec_, node_options(sc, o)),
         jitter_(sc.run.debug_publish_jitter_us,
                 sc.run.seed ^ std::hash<std::string>{}(o.sat_id) ^
