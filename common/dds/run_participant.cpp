@@ -174,14 +174,19 @@ fdds::Topic* RunParticipant::create_topic(const std::string& topic_name, fdds::T
 }
 
 fdds::Publisher* RunParticipant::publisher(const std::string& partition) {
-  const std::string p = partition.empty() ? run_partition(run_id_) : partition;
-  auto it = publishers_.find(p);
+  return publisher_in({partition.empty() ? run_partition(run_id_) : partition});
+}
+
+fdds::Publisher* RunParticipant::publisher_in(const std::vector<std::string>& partitions) {
+  std::string key;
+  for (const auto& p : partitions) key += p + "|";
+  auto it = publishers_.find(key);
   if (it != publishers_.end()) return it->second;
   fdds::PublisherQos q = fdds::PUBLISHER_QOS_DEFAULT;
-  q.partition().push_back(p.c_str());
+  for (const auto& p : partitions) q.partition().push_back(p.c_str());
   fdds::Publisher* pub = participant_->create_publisher(q);
-  if (pub == nullptr) throw std::runtime_error("cannot create a publisher in partition " + p);
-  publishers_[p] = pub;
+  if (pub == nullptr) throw std::runtime_error("cannot create a publisher in partitions " + key);
+  publishers_[key] = pub;
   return pub;
 }
 
@@ -199,7 +204,13 @@ fdds::Subscriber* RunParticipant::subscriber(const std::string& partition) {
 
 fdds::DataWriter* RunParticipant::writer(fdds::Topic* t, const fdds::DataWriterQos& q,
                                          const std::string& partition, fdds::DataWriterListener* l) {
-  fdds::DataWriter* w = publisher(partition)->create_datawriter(t, q, l);
+  return writer_in(t, q, {partition.empty() ? run_partition(run_id_) : partition}, l);
+}
+
+fdds::DataWriter* RunParticipant::writer_in(fdds::Topic* t, const fdds::DataWriterQos& q,
+                                            const std::vector<std::string>& partitions,
+                                            fdds::DataWriterListener* l) {
+  fdds::DataWriter* w = publisher_in(partitions)->create_datawriter(t, q, l);
   if (w == nullptr) throw std::runtime_error("cannot create a writer on " + t->get_name());
   writers_.push_back(w);
   return w;

@@ -76,6 +76,12 @@ class RunParticipant {
                            fdds::DataReaderListener* l = nullptr);
   // A subscriber that reads several partitions at once (patterns such as "cs.<run>.sat.*" allowed).
   fdds::Subscriber* subscriber_in(const std::vector<std::string>& partitions);
+  // A publisher, and a writer, in several partitions at once (a chief's states: the run's partition and its
+  // own, where its deputies read them).
+  fdds::Publisher* publisher_in(const std::vector<std::string>& partitions);
+  fdds::DataWriter* writer_in(fdds::Topic* t, const fdds::DataWriterQos& q,
+                              const std::vector<std::string>& partitions,
+                              fdds::DataWriterListener* l = nullptr);
 
   // User-data writers created so far: a process reports it so that a recorder knows when it matched them all.
   std::uint32_t writer_count() const { return static_cast<std::uint32_t>(writers_.size()); }

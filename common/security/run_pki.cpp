@@ -35,6 +35,8 @@ enum class Scope {
   kOwnSatellite,        // {cs.<run>.sat.<id>} of the satellite itself
   kEverySatellite,      // {cs.<run>.sat.<id>} for every satellite of the run
   kRunAndSatelliteTap,  // {cs.<run>, cs.<run>.sat.*}: the recorder's wildcard subscriber (run_tap.cpp)
+  kRunAndOwnSatellite,  // {cs.<run>, cs.<run>.sat.<id>}: a satellite's states (a chief's deputies read them)
+  kRunAndEverySatellite,  // {cs.<run>} and every {cs.<run>.sat.<id>}: states read by a deputy in its chief's
 };
 struct PolicyRow {
   Kind kind;
@@ -67,14 +69,16 @@ const std::vector<PolicyRow>& policy() {
       {Kind::kSatellite,
        Dir::kPublish,
        Scope::kRun,
-       {kProcessStatusTopic, kEventTopic, kSatelliteStateTopic, kEnvironmentRequestTopic, kAdcsTelemetryTopic,
-        kRelativeStateTopic, kAttitudeCommandTopic, kFormationTelemetryTopic}},
+       {kProcessStatusTopic, kEventTopic, kEnvironmentRequestTopic, kAdcsTelemetryTopic, kRelativeStateTopic,
+        kAttitudeCommandTopic, kFormationTelemetryTopic}},
       {Kind::kSatellite,
        Dir::kSubscribe,
        Scope::kRun,
-       {kRunControlTopic, kEnvironmentModelTopic, kSatelliteStateTopic, kAttitudeCommandTopic,
-        kRelativeStateTopic}},
+       {kRunControlTopic, kEnvironmentModelTopic, kAttitudeCommandTopic, kRelativeStateTopic}},
       {Kind::kSatellite, Dir::kSubscribe, Scope::kOwnSatellite, {kEnvironmentSampleTopic}},
+      // A chief's states also in its own partition; a deputy reads them in its chief's (formation_link.cpp).
+      {Kind::kSatellite, Dir::kPublish, Scope::kRunAndOwnSatellite, {kSatelliteStateTopic}},
+      {Kind::kSatellite, Dir::kSubscribe, Scope::kRunAndEverySatellite, {kSatelliteStateTopic}},
       // recorder (recorder_service.cpp: ServiceNode + status reader; run_tap.cpp: a second participant
       // reading
       // every topic of the run in {run, run.sat.*}).
@@ -108,6 +112,13 @@ std::vector<std::string> scope_partitions(Scope s, const std::string& run_id, co
     }
     case Scope::kRunAndSatelliteTap:
       return {dds::run_partition(run_id), dds::run_partition(run_id) + ".sat.*"};
+    case Scope::kRunAndOwnSatellite:
+      return {dds::run_partition(run_id), dds::satellite_partition(run_id, sat_id)};
+    case Scope::kRunAndEverySatellite: {
+      std::vector<std::string> p = {dds::run_partition(run_id)};
+      for (const auto& id : satellite_ids) p.push_back(dds::satellite_partition(run_id, id));
+      return p;
+    }
   }
   return {};
 }

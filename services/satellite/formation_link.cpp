@@ -25,11 +25,12 @@ FormationLink::FormationLink(const Scenario& sc, const SatelliteNode& node, dds:
   dds::RunParticipant& d = service.dds();
   const int n = static_cast<int>(sc.satellites.size());
   if (node.is_deputy()) {
-    // No listener here: this reader also receives the deputy's own states, delivered inside its own write()
-    // (intra-process), where the step lock is held. Its status condition wakes the service's wait instead.
+    // The chief's states only: this reader sits in the chief's partition, where no other satellite's state
+    // writer is (satellite_service.cpp). No listener: its status condition wakes the service's wait, outside
+    // the step lock.
     chief_state_reader_ =
         d.reader(d.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic),
-                 dds::stream_reader_qos(n), "", nullptr);
+                 dds::stream_reader_qos(1), dds::satellite_partition(service.run_id(), chief_id_), nullptr);
     command_reader_ = d.reader(d.topic<constellation::AttitudeCommandPubSubType>(dds::kAttitudeCommandTopic),
                                dds::stream_reader_qos(n), "", listener);
     relative_writer_ = d.writer(d.topic<constellation::RelativeStatePubSubType>(dds::kRelativeStateTopic),

@@ -81,7 +81,10 @@ class SatelliteService : public fdds::DataReaderListener {
                     static_cast<std::uint64_t>(Clock::now().time_since_epoch().count())) {
     auto& d = dds_.dds();
     auto* state_topic = d.topic<constellation::SatelliteStatePubSubType>(dds::kSatelliteStateTopic);
-    state_writer_ = d.writer(state_topic, dds::stream_writer_qos());
+    // A chief's states also go to its own partition, where its deputies read them (and no other state).
+    std::vector<std::string> state_partitions = {dds::run_partition(o.run_id)};
+    if (node_.is_chief()) state_partitions.push_back(dds::satellite_partition(o.run_id, o.sat_id));
+    state_writer_ = d.writer_in(state_topic, dds::stream_writer_qos(), state_partitions);
     request_writer_ =
         d.writer(d.topic<constellation::SatelliteStatePubSubType>(dds::kEnvironmentRequestTopic),
                  dds::stream_writer_qos());

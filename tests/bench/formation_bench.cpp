@@ -2,7 +2,8 @@
 // A measurement, not a ctest test. For the pair of [AERO] §3.2 and the 1 + 4 formation it runs
 // `constellation run` (no recorder, 2 runs each, best kept) with the formation and, as the baseline in the
 // same program, the same satellites with the `formation:` block removed (fixed attitudes, no relative states
-// or commands on the wire); then the controller's own cost per controller step in one process.
+// or commands on the wire); each run's state digest against the same scenario run in one process
+// (run_single_process); then the controller's own cost per controller step in one process.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +15,7 @@
 
 #include "scenario/scenario_loader.h"
 #include "sim/formation_setup.h"
+#include "sim/single_process_run.h"
 
 namespace {
 
@@ -36,7 +38,12 @@ std::string variant(const std::string& text, bool formation) {
   return t + "\nrecording:\n  enabled: false\n";
 }
 
-double speed(const std::string& name, const std::string& text, double duration_s, int domain) {
+struct RunResult {
+  double speed = 0;           // sim s per wall s
+  bool digest_match = false;  // summary.json's state_digest = the single-process reference's
+};
+
+RunResult run(const std::string& name, const std::string& text, double duration_s, int domain) {
   const std::string dir = "/tmp/formation_bench-" + name;
   std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
   std::ofstream(dir + "/scenario.yaml") << text;
@@ -47,25 +54,35 @@ double speed(const std::string& name, const std::string& text, double duration_s
                           " > " + dir + "/run.log 2>&1";
   if (std::system(cmd.c_str()) != 0) {
     std::cerr << "formation_bench: run failed, see " << dir << "/run.log" << std::endl;
-    return 0;
+    return {};
   }
   std::ifstream in(dir + "/out/summary.json");
-  return nlohmann::json::parse(in)["sim_seconds_per_wall_second"].get<double>();
+  const nlohmann::json j = nlohmann::json::parse(in);
+  cs::Scenario sc = cs::load_scenario(dir + "/scenario.yaml");
+  sc.duration_s = duration_s;
+  const std::string reference = cs::run_single_process(sc, cs::CouplingMode::kLockStep).state_digest;
+  return {j["sim_seconds_per_wall_second"].get<double>(), j.value("state_digest", "") == reference};
 }
 
 int compare(const std::string& scenario, double duration_s, int domain) {
   const std::string text = read(std::string(CS_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml");
   double with = 0, without = 0;
+  bool match = true;
   for (int trial = 0; trial < 2; ++trial) {
-    without = std::max(without, speed(scenario + "-fixed", variant(text, false), duration_s, domain));
-    with = std::max(with, speed(scenario + "-formation", variant(text, true), duration_s, domain + 1));
+    const RunResult a = run(scenario + "-fixed", variant(text, false), duration_s, domain);
+    const RunResult b = run(scenario + "-formation", variant(text, true), duration_s, domain + 1);
+    without = std::max(without, a.speed);
+    with = std::max(with, b.speed);
+    match = match && a.digest_match && b.digest_match;
   }
   if (with <= 0 || without <= 0) return 1;
   std::printf("%s, %.0f simulated s as processes, no recorder (2 runs each, best kept):\n", scenario.c_str(),
               duration_s);
   std::printf("  fixed attitudes, no formation : %8.0fx real time\n", without);
   std::printf("  formation control             : %8.0fx real time  (x%.2f slower)\n", with, without / with);
-  return 0;
+  std::printf("  state digests of all 4 runs vs the single-process reference: %s\n",
+              match ? "MATCH" : "MISMATCH");
+  return match ? 0 : 1;
 }
 
 }  // namespace

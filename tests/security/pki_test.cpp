@@ -184,14 +184,21 @@ TEST(SecurityRoles, PolicyOfTheIssue) {
             std::set<std::string>{"environment"});
   EXPECT_EQ(identities_that_publish(roles, dds::kEnvironmentModelTopic),
             std::set<std::string>{"environment"});
-  // Satellites: only what satellites publish; environment samples only in their own partition.
+  // Satellites: only what satellites publish, in the run's partition — and their states also in their own
+  // (a chief's deputies read them there); environment samples only in their own partition, states in any
+  // satellite's (a deputy's chief's) and the run's.
   for (const std::string sat : {"a", "b"}) {
     const auto& r = role_of(roles, "sat-" + sat);
     std::set<std::string> pub;
     for (const auto& [t, p] : grants(r, true)) {
       pub.insert(t);
-      EXPECT_EQ(p, rp);
+      if (t == dds::kSatelliteStateTopic && p != rp) {
+        EXPECT_EQ(p, dds::satellite_partition(run, sat));
+      } else {
+        EXPECT_EQ(p, rp) << t;
+      }
     }
+    EXPECT_TRUE(grants(r, true).count({dds::kSatelliteStateTopic, dds::satellite_partition(run, sat)}));
     EXPECT_EQ(pub, (std::set<std::string>{dds::kProcessStatusTopic, dds::kEventTopic,
                                           dds::kSatelliteStateTopic, dds::kEnvironmentRequestTopic,
                                           dds::kAdcsTelemetryTopic, dds::kRelativeStateTopic,
@@ -199,10 +206,14 @@ TEST(SecurityRoles, PolicyOfTheIssue) {
     for (const auto& [t, p] : grants(r, false)) {
       if (t == dds::kEnvironmentSampleTopic) {
         EXPECT_EQ(p, dds::satellite_partition(run, sat));
+      } else if (t == dds::kSatelliteStateTopic && p != rp) {
+        EXPECT_TRUE(p == dds::satellite_partition(run, "a") || p == dds::satellite_partition(run, "b")) << p;
       } else {
         EXPECT_EQ(p, rp) << t;
       }
     }
+    EXPECT_TRUE(grants(r, false).count({dds::kSatelliteStateTopic, dds::satellite_partition(run, "a")}));
+    EXPECT_TRUE(grants(r, false).count({dds::kSatelliteStateTopic, dds::satellite_partition(run, "b")}));
   }
   // Launcher: process status only, read only.
   const auto& launcher = role_of(roles, "launcher");
