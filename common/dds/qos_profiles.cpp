@@ -56,8 +56,12 @@ fdds::DataReaderQos stream_reader_qos(int max_instances) {
   return q;
 }
 
-fdds::DataWriterQos window_writer_qos() {
+fdds::DataWriterQos window_writer_qos(int window_steps) {
   fdds::DataWriterQos q = stream_writer_qos();
+  const int depth = std::max(2, (kStreamDepth + window_steps - 1) / std::max(window_steps, 1));
+  q.history().depth = depth;
+  q.resource_limits().max_samples_per_instance = depth;
+  q.resource_limits().max_samples = 16 * depth;
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   return q;
 }

@@ -60,8 +60,10 @@ eprosima::fastdds::dds::DataWriterQos stream_writer_qos();
 eprosima::fastdds::dds::DataReaderQos stream_reader_qos(int max_instances);
 // The stream profile for messages whose size varies up to a large bound (a window of environment samples, up
 // to 100 of them): history memory sized to each message and reused, not preallocated at the type's maximum
-// (≈ 20 kB × the writer's 1000-deep history per satellite).
-eprosima::fastdds::dds::DataWriterQos window_writer_qos();
+// (≈ 20 kB × the writer's 1000-deep history per satellite). The writer keeps as many windows of
+// `window_steps` steps as cover kStreamDepth steps — the same repair horizon as a per-step stream; 1000
+// windows made the environment's memory grow for 10 000 steps (+93 MB at 64 satellites, 7200 steps).
+eprosima::fastdds::dds::DataWriterQos window_writer_qos(int window_steps);
 eprosima::fastdds::dds::DataReaderQos window_reader_qos(int max_instances);
 
 // keep_all: every sample is kept for late joiners (grants); otherwise the last one per instance.

@@ -52,8 +52,8 @@ class EnvironmentService : public fdds::DataReaderListener {
     auto* sample_topic =
         d.topic<constellation::EnvironmentSampleWindowPubSubType>(dds::kEnvironmentSampleTopic);
     for (const auto& s : sc.satellites) {
-      sample_writers_[s.id] =
-          d.writer(sample_topic, dds::window_writer_qos(), dds::satellite_partition(o.run_id, s.id));
+      sample_writers_[s.id] = d.writer(sample_topic, dds::window_writer_qos(sc.run.environment_window_steps),
+                                       dds::satellite_partition(o.run_id, s.id));
     }
     const int n = static_cast<int>(sc.satellites.size());
     request_reader_ =

@@ -287,10 +287,13 @@ int soak(int n, double duration_s, double step_s, const std::string& work) {
     std::cerr << "deployment_bench: soak run failed\n" << read_file(out + ".log");
     return 1;
   }
-  // Early: the first sample after two fifths of the run (start-up behind, and the writers' histories, 1000
-  // steps deep, full when the run has 2500 steps or more); late: the last full sample (before processes
-  // leave).
-  const auto& early = samples[samples.size() * 2 / 5];
+  // Early: the first sample after two fifths of the stepping (start-up behind — at 64 satellites it is 40 %
+  // of a 2-hour run's wall time —, and the writers' histories, 1000 steps deep, full when the run has 2500
+  // steps or more); late: the last full sample (before processes leave).
+  const double early_s = r.startup_s + 0.4 * std::max(0.0, samples.back().first - r.startup_s);
+  std::size_t first = 0;
+  while (first + 1 < samples.size() && samples[first].first < early_s) ++first;
+  const auto& early = samples[first];
   std::size_t last = samples.size() - 1;
   while (last > 0 && samples[last].second.size() < early.second.size()) --last;
   const auto& late = samples[last];

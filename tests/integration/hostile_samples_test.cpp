@@ -46,7 +46,7 @@ struct Rogue {
                       dds::stream_writer_qos());
     sample =
         p->writer(p->topic<constellation::EnvironmentSampleWindowPubSubType>(dds::kEnvironmentSampleTopic),
-                  dds::window_writer_qos(), dds::satellite_partition(run_id, "alpha"));
+                  dds::window_writer_qos(10), dds::satellite_partition(run_id, "alpha"));
     grant = p->writer(p->topic<constellation::RunControlPubSubType>(dds::kRunControlTopic),
                       dds::latched_writer_qos(true));
     status = p->writer(p->topic<constellation::ProcessStatusPubSubType>(dds::kProcessStatusTopic),

@@ -257,7 +257,7 @@ class Partitions : public ::testing::Test {
     sat_b_ = participant("satellite/b@", satellite_identity("b"));
     rec_ = participant("recorder-tap@", kRecorderIdentity);
     for (const char* s : {"a", "b"})
-      env_writers_[s] = env_->writer(sample_topic(*env_), dds::window_writer_qos(), part(s));
+      env_writers_[s] = env_->writer(sample_topic(*env_), dds::window_writer_qos(1), part(s));
     reader_a_ = sat_a_->reader(sample_topic(*sat_a_), dds::window_reader_qos(2), part("a"));
     reader_b_ = sat_b_->reader(sample_topic(*sat_b_), dds::window_reader_qos(2), part("b"));
     tap_ = rec_->subscriber_in({dds::run_partition(run_), dds::run_partition(run_) + ".sat.*"})
