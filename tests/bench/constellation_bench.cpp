@@ -620,10 +620,13 @@ int bench_main(const Options& o) {
   const unsigned cores = std::thread::hardware_concurrency();
   std::cout << "constellation_bench: " << cores << " cores, load average " << load_average()
             << "; work folder " << work << "\n";
-  std::cout
-      << "scenarios: Walker-like planes at 500 km, i = 53 deg, J2, exponential corotating atmosphere, one "
-         "plate + body drag, step 1 s, "
-      << fmt(o.duration_s, 0) << " s simulated, transport shm\n";
+  std::cout << "scenarios: Walker-like planes at "
+            << (o.full_models
+                    ? "340 km, i = 53 deg, J2, GOST corotating atmosphere, IGRF to degree 10, conical "
+                      "shadow, four wheels, magnetorquers and the ADCS at 10 Hz on every satellite"
+                    : "500 km, i = 53 deg, J2, exponential corotating atmosphere")
+            << ", one plate + body drag, step 1 s, " << fmt(o.duration_s, 0)
+            << " s simulated, transport shm\n";
 
   // 1. Round trip first, on an otherwise idle machine.
   const int rtt_domain = o.domain_base + static_cast<int>(sizes.size());
