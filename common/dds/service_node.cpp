@@ -194,7 +194,7 @@ void ServiceNode::publish_event(constellation::Severity sev, const std::string& 
 }
 
 bool ServiceNode::drain_run_control() {
-  constellation::RunControl rc;
+  constellation::RunControl& rc = run_control_msg_;
   fdds::SampleInfo info;
   bool ok = true;
   while (run_control_reader_->take_next_sample(&rc, &info) == ReturnCode_t::RETCODE_OK) {

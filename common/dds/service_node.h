@@ -86,7 +86,8 @@ class ServiceNode : public fdds::DomainParticipantListener {
   // Run control (grants): the reader's condition can be attached to a WaitSet; drain() feeds the tracker.
   fdds::DataReader* run_control_reader() { return run_control_reader_; }
   GrantTracker& grants() { return grants_; }
-  // Takes every pending run-control sample; returns false on a protocol error (see grants().error()).
+  // Takes every pending run-control sample; returns false on a protocol error (see grants().error()). One
+  // thread only (each service's main thread): it takes into a member sample.
   bool drain_run_control();
 
   void on_participant_discovery(fdds::DomainParticipant* p,
@@ -103,6 +104,7 @@ class ServiceNode : public fdds::DomainParticipantListener {
   fdds::DataWriter* event_writer_ = nullptr;
   fdds::DataReader* run_control_reader_ = nullptr;
   GrantTracker grants_;
+  constellation::RunControl run_control_msg_;  // drain_run_control's sample, reused
   std::mutex peers_mutex_;
   std::set<std::string> present_;
   std::vector<std::string> lost_;

@@ -264,7 +264,7 @@ class SatelliteService : public fdds::DataReaderListener {
   }
 
   void drain_model() {
-    constellation::EnvironmentModel m;
+    constellation::EnvironmentModel& m = model_msg_;
     fdds::SampleInfo info;
     while (model_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || m.run_id().to_string() != dds_.run_id()) continue;
@@ -490,6 +490,8 @@ class SatelliteService : public fdds::DataReaderListener {
   constellation::EnvironmentSampleWindow window_;  // the last window taken (drain_samples)
   const std::uint64_t window_steps_ = static_cast<std::uint64_t>(sc_.run.environment_window_steps);
   fdds::DataReader* model_reader_ = nullptr;
+  // Taken into by drain_model (main thread): one constructed on every wake-up showed in start-up profiles.
+  constellation::EnvironmentModel model_msg_;
   std::unique_ptr<FormationLink> formation_;
   fdds::WaitSet waitset_;
   fdds::StatusCondition* rc_cond_ = nullptr;
