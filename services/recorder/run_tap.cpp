@@ -2,6 +2,8 @@
 // inline key hash so that the pass-through type never computes a key).
 #include "run_tap.h"
 
+#include <algorithm>
+
 #include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -78,7 +80,7 @@ class RunTap::TopicReader : public fdds::DataReaderListener {
     }
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
-    tap_.matched(s);
+    tap_.matched(topic_, s);
   }
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override {
     tap_.on_loss_(channel_, s.total_count_change);
@@ -136,9 +138,19 @@ bool RunTap::from_run(const eprosima::fastrtps::rtps::GuidPrefix_t& writer) cons
 }
 
 void RunTap::on_publisher_discovery(fdds::DomainParticipant*, WriterDiscoveryInfo&& info) {
-  if (info.status != WriterDiscoveryInfo::DISCOVERED_WRITER) return;
   const auto& names = info.info.m_qos.m_partition.names();
   if (!in_run(names)) return;
+  if (info.status != WriterDiscoveryInfo::DISCOVERED_WRITER) {
+    if (info.status == WriterDiscoveryInfo::REMOVED_WRITER) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      discovered_[info.info.topicName().to_string()].erase(info.info.guid());
+    }
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    discovered_[info.info.topicName().to_string()].insert(info.info.guid());
+  }
   TappedTopic t;
   t.topic = info.info.topicName().to_string();
   t.type_name = info.info.typeName().to_string();
@@ -180,15 +192,19 @@ void RunTap::create_pending_readers() {
   }
 }
 
-void RunTap::matched(const fdds::SubscriptionMatchedStatus& s) {
+void RunTap::matched(const std::string& topic, const fdds::SubscriptionMatchedStatus& s) {
   GUID_t g = eprosima::fastrtps::rtps::iHandle2GUID(s.last_publication_handle);
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    std::set<GUID_t>& m = matched_[topic];
     if (s.current_count_change > 0) {
-      matched_[g.guidPrefix].insert(g);
+      m.insert(g);
     } else if (s.current_count_change < 0) {
-      matched_[g.guidPrefix].erase(g);
+      m.erase(g);
     }
+    const auto count = static_cast<std::size_t>(std::max(s.current_count, 0));
+    const std::set<GUID_t>& seen = discovered_[topic];
+    if (count > m.size() && count == seen.size()) m = seen;  // a match whose handle was overwritten
   }
   wake_->set_trigger_value(true);
 }
@@ -196,9 +212,10 @@ void RunTap::matched(const fdds::SubscriptionMatchedStatus& s) {
 std::uint32_t RunTap::matched_writers_of(const std::string& process) const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::uint32_t n = 0;
-  for (const auto& [prefix, writers] : matched_) {
-    if (owners_.owns(prefix) && owners_.process_of(prefix) == process)
-      n += static_cast<std::uint32_t>(writers.size());
+  for (const auto& [topic, writers] : matched_) {
+    for (const GUID_t& w : writers) {
+      if (owners_.owns(w.guidPrefix) && owners_.process_of(w.guidPrefix) == process) ++n;
+    }
   }
   return n;
 }

@@ -66,7 +66,7 @@ class RunTap : public fdds::DomainParticipantListener {
  private:
   class TopicReader;
   bool in_run(const std::vector<std::string>& partitions) const;
-  void matched(const fdds::SubscriptionMatchedStatus& s);
+  void matched(const std::string& topic, const fdds::SubscriptionMatchedStatus& s);
   bool from_run(const eprosima::fastrtps::rtps::GuidPrefix_t& writer) const;
 
   std::string run_id_;
@@ -81,7 +81,13 @@ class RunTap : public fdds::DomainParticipantListener {
   std::set<std::string> known_topics_;          // pending or read
   dds::ParticipantOwners owners_;  // which participant speaks for which process (impostors, restarts)
   std::set<eprosima::fastrtps::rtps::GuidPrefix_t> foreign_;  // participants that are not the run's
-  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::set<eprosima::fastrtps::rtps::GUID_t>> matched_;
+  // Per topic: the run's writers discovered, and those its reader has matched. A matched status carries the
+  // handle of the last match only, and Fast DDS 2.9 updates it without a lock from more than one thread (a
+  // reader created after its writers were discovered is matched on the creating thread while others match
+  // on the receive thread), so a handle can be missed: when the reader's count of matched writers exceeds the
+  // handles seen and equals the writers discovered, those are the matched ones.
+  std::map<std::string, std::set<eprosima::fastrtps::rtps::GUID_t>> discovered_;
+  std::map<std::string, std::set<eprosima::fastrtps::rtps::GUID_t>> matched_;
   std::vector<std::unique_ptr<TopicReader>> readers_;
 };
 
