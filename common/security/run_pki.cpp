@@ -116,7 +116,8 @@ std::vector<std::string> scope_partitions(Scope s, const std::string& run_id, co
       return {dds::run_partition(run_id), dds::satellite_partition(run_id, sat_id)};
     case Scope::kRunAndEverySatellite: {
       std::vector<std::string> p = {dds::run_partition(run_id)};
-      for (const auto& id : satellite_ids) p.push_back(dds::satellite_partition(run_id, id));
+      for (auto& sp : scope_partitions(Scope::kEverySatellite, run_id, sat_id, satellite_ids))
+        p.push_back(sp);
       return p;
     }
   }

@@ -256,10 +256,8 @@ class SatelliteService : public fdds::DataReaderListener {
                            samples.empty() ? 0.0 : samples.front().t_s());
         continue;
       }
-      for (const auto& s : samples) {
-        if (node_.verdict_on_environment_sample(s.step()) == InputVerdict::kNew)
-          node_.push_environment_sample(s.step(), dds::from_msg(s));
-      }
+      for (const auto& s : samples)
+        node_.push_environment_sample(s.step(), dds::from_msg(s));  // new ones only
     }
   }
 
