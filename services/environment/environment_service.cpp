@@ -169,10 +169,13 @@ class EnvironmentService : public fdds::DataReaderListener {
   }
 
  private:
+  // Every status is read on every call, matched or not: a status left unread keeps its condition
+  // triggered, and the start-up wait spun on it (taking the CPU the others' discovery needed).
   bool all_matched() {
+    bool matched = true;
     fdds::SubscriptionMatchedStatus sm;
     request_reader_->get_subscription_matched_status(sm);
-    if (sm.current_count < static_cast<int>(sc_.satellites.size())) return false;
+    if (sm.current_count < static_cast<int>(sc_.satellites.size())) matched = false;
     // Each satellite's samples are read by that satellite and, when recording, by the recorder: both must
     // be matched on this side before the first sample goes out. The streams are transient-local, so a
     // reader matched later would be sent the history, but only as deep as the writer keeps it
@@ -181,11 +184,11 @@ class EnvironmentService : public fdds::DataReaderListener {
     for (auto& [id, w] : sample_writers_) {
       fdds::PublicationMatchedStatus pm;
       w->get_publication_matched_status(pm);
-      if (pm.current_count < sample_readers) return false;
+      if (pm.current_count < sample_readers) matched = false;
     }
     fdds::SubscriptionMatchedStatus rcm;
     node_.run_control_reader()->get_subscription_matched_status(rcm);
-    return rcm.current_count >= 1;
+    return matched && rcm.current_count >= 1;
   }
 
   int fail(const std::string& why, int code) {

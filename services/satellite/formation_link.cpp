@@ -47,15 +47,18 @@ FormationLink::FormationLink(const Scenario& sc, const SatelliteNode& node, dds:
 }
 
 bool FormationLink::matched(int recorders) const {
+  // Every count is read (no short circuit): reading a status resets its condition, which the start-up
+  // wait would otherwise spin on.
   if (relative_writer_) {
-    return dds::matched_count(chief_state_reader_) >= 1 && dds::matched_count(command_reader_) >= 1 &&
-           dds::matched_count(relative_writer_) >= 1 + recorders;
+    const int chief = dds::matched_count(chief_state_reader_), commands = dds::matched_count(command_reader_),
+              relative = dds::matched_count(relative_writer_);
+    return chief >= 1 && commands >= 1 && relative >= 1 + recorders;
   }
   if (command_writer_) {
     const int deputies = static_cast<int>(deputies_);
-    return dds::matched_count(relative_reader_) >= deputies &&
-           dds::matched_count(command_writer_) >= deputies + recorders &&
-           dds::matched_count(telemetry_writer_) >= recorders;
+    const int relative = dds::matched_count(relative_reader_), commands = dds::matched_count(command_writer_),
+              telemetry = dds::matched_count(telemetry_writer_);
+    return relative >= deputies && commands >= deputies + recorders && telemetry >= recorders;
   }
   return true;
 }

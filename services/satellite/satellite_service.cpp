@@ -293,6 +293,10 @@ class SatelliteService : public fdds::DataReaderListener {
       sample_reader_->get_subscription_matched_status(sm);
       fdds::SubscriptionMatchedStatus rcm;
       dds_.run_control_reader()->get_subscription_matched_status(rcm);
+      // Read to reset its trigger too: a matched status left unread keeps the WaitSet awake, and the
+      // start-up wait spun on it, taking the CPU the discovery of the other processes needed.
+      fdds::SubscriptionMatchedStatus mm;
+      model_reader_->get_subscription_matched_status(mm);
       // The requests are read by the environment and, when recording, by the recorder; the states by the
       // recorder: each writer must see its readers before step 0 goes out. The streams are transient-local,
       // so a reader matched later would be sent the history, but only as deep as the writer keeps it
@@ -302,8 +306,9 @@ class SatelliteService : public fdds::DataReaderListener {
       const int recorders = sc_.recording.enabled ? 1 : 0;
       const int state_readers = recorders + formation_->extra_state_readers();
       const int request_readers = 1 + recorders;
+      const bool formation_matched = formation_->matched(recorders);  // read every time (see mm above)
       if (have_model_ && pm.current_count >= state_readers && rm.current_count >= request_readers &&
-          sm.current_count >= 1 && rcm.current_count >= 1 && formation_->matched(recorders)) {
+          sm.current_count >= 1 && rcm.current_count >= 1 && formation_matched) {
         // Matching is done: from now on only data and grants wake the loop.
         waitset_.detach_condition(state_writer_->get_statuscondition());
         waitset_.detach_condition(request_writer_->get_statuscondition());
@@ -321,8 +326,7 @@ class SatelliteService : public fdds::DataReaderListener {
                   << (have_model_ ? "held" : "missing") << ", state readers " << pm.current_count << " of "
                   << state_readers << ", request readers " << rm.current_count << " of " << request_readers
                   << ", sample writers " << sm.current_count << ", grant writers " << rcm.current_count
-                  << ", formation " << (formation_->matched(recorders) ? "matched" : "not matched")
-                  << std::endl;
+                  << ", formation " << (formation_matched ? "matched" : "not matched") << std::endl;
         next_report = Clock::now() + dds::kWaitReportPeriod;
       }
       if (!wait_once(kWaitSlice)) return fail(stop_);
