@@ -18,7 +18,12 @@ namespace cs::test {
 namespace fs = std::filesystem;
 
 CliRun start_cli(const std::vector<std::string>& args, const std::string& output_path) {
-  std::vector<std::string> argv{std::string(CS_BIN_DIR) + "/constellation"};
+  return start_program("constellation", args, output_path);
+}
+
+CliRun start_program(const std::string& program, const std::vector<std::string>& args,
+                     const std::string& output_path) {
+  std::vector<std::string> argv{std::string(CS_BIN_DIR) + "/" + program};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> cargs;
   for (auto& a : argv) cargs.push_back(a.data());
@@ -122,6 +127,23 @@ std::string process_name(pid_t pid) {
   std::string s;
   std::getline(in, s);
   return s;
+}
+
+double cpu_seconds(pid_t pid) {
+  std::ifstream st("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(st, line)) return -1;
+  const auto close = line.rfind(')');
+  if (close == std::string::npos) return -1;
+  std::istringstream rest(line.substr(close + 2));
+  std::string field;
+  unsigned long long utime = 0, stime = 0;
+  for (int i = 3; i <= 15; ++i) {  // fields 3 (state) .. 15 (stime) of proc(5)
+    rest >> field;
+    if (i == 14) utime = std::stoull(field);
+    if (i == 15) stime = std::stoull(field);
+  }
+  return static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 bool alive(pid_t pid) {

@@ -19,6 +19,9 @@ struct CliRun {
 };
 
 CliRun start_cli(const std::vector<std::string>& args, const std::string& output_path);
+// Starts one of the project's executables (satellite, environment, ...) of the build with these arguments.
+CliRun start_program(const std::string& program, const std::vector<std::string>& args,
+                     const std::string& output_path);
 // Waits for the child to exit (at most timeout_s; kills it after that and fails).
 void wait_cli(CliRun& run, double timeout_s);
 CliRun run_cli(const std::vector<std::string>& args, const std::string& output_path, double timeout_s = 120);
@@ -39,5 +42,7 @@ std::vector<pid_t> children_of(pid_t parent);
 std::vector<pid_t> wait_for_children(pid_t launcher, std::size_t n);
 std::string process_name(pid_t pid);
 bool alive(pid_t pid);
+// CPU time (user + system) a process has used so far, from /proc/<pid>/stat; -1 when it is gone.
+double cpu_seconds(pid_t pid);
 
 }  // namespace cs::test
