@@ -17,6 +17,7 @@
 #include "dds/qos_profiles.h"
 #include "dds/service_node.h"
 #include "dds/service_timing.h"
+#include "dds/telemetry_window.h"
 #include "dds/topic_names.h"
 #include "process/exit_codes.h"
 #include "process/shutdown_signal.h"
@@ -84,6 +85,9 @@ class RecorderService {
     // The environment's requests and its windows of samples: one per window (run.environment_window_steps).
     for (const char* t : {dds::kEnvironmentRequestTopic, dds::kEnvironmentSampleTopic})
       so.stride_steps[t] = static_cast<std::uint64_t>(sc.run.environment_window_steps);
+    // The satellites' ADCS telemetry: one message per telemetry window (dds/telemetry_window.h).
+    so.stride_steps[dds::kAdcsTelemetryTopic] =
+        static_cast<std::uint64_t>(dds::adcs_telemetry_window_steps(sc));
     if (sc.formation) {
       // formation_period_steps (formation/formation_commander.h), without linking the controller here.
       const auto n = static_cast<std::uint64_t>(

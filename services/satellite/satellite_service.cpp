@@ -24,6 +24,7 @@
 #include "dds/sample_checks.h"
 #include "dds/service_node.h"
 #include "dds/service_timing.h"
+#include "dds/telemetry_window.h"
 #include "dds/topic_names.h"
 #include "digest/state_digest.h"
 #include "formation_link.h"
@@ -89,8 +90,10 @@ class SatelliteService : public fdds::DataReaderListener {
         d.writer(d.topic<constellation::SatelliteStatePubSubType>(dds::kEnvironmentRequestTopic),
                  dds::stream_writer_qos());
     if (spec_.inertia_kg_m2) {
-      telemetry_writer_ = d.writer(d.topic<constellation::AdcsTelemetryPubSubType>(dds::kAdcsTelemetryTopic),
-                                   dds::stream_writer_qos());
+      telemetry_writer_ =
+          d.writer(d.topic<constellation::AdcsTelemetryWindowPubSubType>(dds::kAdcsTelemetryTopic),
+                   dds::window_writer_qos(telemetry_window_steps_));
+      telemetry_window_.sat_id(o.sat_id);
     }
     sample_reader_ =
         d.reader(d.topic<constellation::EnvironmentSampleWindowPubSubType>(dds::kEnvironmentSampleTopic),
@@ -352,9 +355,18 @@ class SatelliteService : public fdds::DataReaderListener {
     // The first state of each window is the environment's request for the window's samples.
     if (out.state.step < sc_.steps() && starts_window(out.state.step, sc_.run.environment_window_steps))
       request_writer_->write(&state);
-    if (telemetry_writer_ && out.telemetry) {
-      constellation::AdcsTelemetry tm = dds::to_msg(*out.telemetry, out.state);
-      telemetry_writer_->write(&tm);
+    if (telemetry_writer_ && out.telemetry) publish_telemetry(dds::to_msg(*out.telemetry, out.state));
+  }
+
+  // The telemetry of a step into its window; the window out once its last step is in (telemetry_window.h).
+  // A restart goes on live from a checkpoint's step, a window's first step: its window starts empty.
+  void publish_telemetry(constellation::AdcsTelemetry&& tm) {
+    const std::uint64_t k = tm.step();
+    if (telemetry_window_.samples().empty()) telemetry_window_.step(k);
+    telemetry_window_.samples().push_back(std::move(tm));
+    if (dds::closes_telemetry_window(k, telemetry_window_steps_, sc_.steps())) {
+      telemetry_writer_->write(&telemetry_window_);
+      telemetry_window_.samples().clear();
     }
   }
 
@@ -488,6 +500,8 @@ class SatelliteService : public fdds::DataReaderListener {
   fdds::DataWriter* request_writer_ =
       nullptr;  // the states the environment answers (kEnvironmentRequestTopic)
   fdds::DataWriter* telemetry_writer_ = nullptr;
+  const int telemetry_window_steps_ = dds::adcs_telemetry_window_steps(sc_);
+  constellation::AdcsTelemetryWindow telemetry_window_;  // the steps of the open window (publish_telemetry)
   fdds::DataReader* sample_reader_ = nullptr;
   constellation::EnvironmentSampleWindow window_;  // the last window taken (drain_samples)
   const std::uint64_t window_steps_ = static_cast<std::uint64_t>(sc_.run.environment_window_steps);

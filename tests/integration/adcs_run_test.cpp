@@ -61,11 +61,16 @@ TEST(AdcsRun, ScheduledFailuresReconfigureTheAdcsAndMatchTheSingleProcessReferen
           [&](const recording::ChannelType& ct, const recording::McapMessageView&,
               const recording::DecodedMessage* d) {
             ASSERT_NE(d, nullptr);
-            if (ct.channel->topic == dds::kAdcsTelemetryTopic) {
-              const std::uint64_t k = d->find("step")->u;
-              mode[k] = d->find("mode")->s;
-              torque1[k] = d->find("wheel_torque_Nm[0]")->d;
-              torque3[k] = d->find("wheel_torque_Nm[2]")->d;
+            if (ct.channel->topic == dds::kAdcsTelemetryTopic) {  // a window of steps' telemetry
+              for (int j = 0; d->find("samples[" + std::to_string(j) + "].step") != nullptr; ++j) {
+                const std::string e = "samples[" + std::to_string(j) + "].";
+                const std::uint64_t k = d->find(e + "step")->u;
+                EXPECT_EQ(k, d->find("step")->u + static_cast<std::uint64_t>(j));
+                EXPECT_EQ(mode.count(k), 0u) << "telemetry of step " << k << " twice";
+                mode[k] = d->find(e + "mode")->s;
+                torque1[k] = d->find(e + "wheel_torque_Nm[0]")->d;
+                torque3[k] = d->find(e + "wheel_torque_Nm[2]")->d;
+              }
             } else {
               events[d->find("code")->s]++;
             }

@@ -82,9 +82,12 @@ std::map<std::uint64_t, double> wheel_torques(const std::string& recording, cons
           const recording::DecodedMessage* d) {
         ASSERT_NE(d, nullptr);
         if (d->find("sat_id")->s != sat) return;
-        const auto* t = d->find("wheel_torque_Nm[" + std::to_string(wheel - 1) + "]");
-        ASSERT_NE(t, nullptr) << "AdcsTelemetry of " << sat << " without wheel " << wheel;
-        out[d->find("step")->u] = t->d;
+        for (int j = 0; d->find("samples[" + std::to_string(j) + "].step") != nullptr; ++j) {  // a window
+          const std::string e = "samples[" + std::to_string(j) + "].";
+          const auto* t = d->find(e + "wheel_torque_Nm[" + std::to_string(wheel - 1) + "]");
+          ASSERT_NE(t, nullptr) << "AdcsTelemetry of " << sat << " without wheel " << wheel;
+          out[d->find(e + "step")->u] = t->d;
+        }
       },
       {dds::kAdcsTelemetryTopic});
   return out;

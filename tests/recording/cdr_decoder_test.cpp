@@ -347,52 +347,81 @@ TEST(CdrDecoder, ProcessStatusWithOctetArrayAndEnums) {
   }
 }
 
-TEST(CdrDecoder, AdcsTelemetryWithDoubleSequences) {
+// Variant v of an ADCS telemetry sample (sequence lengths 0..8, text lengths 0..32), and its expected fields
+// under a prefix ("" for the message itself, "samples[j]." inside a window).
+constellation::AdcsTelemetry adcs_telemetry(int v, int j) {
   const std::size_t counts[][3] = {{0, 0, 0}, {1, 0, 8}, {3, 3, 3}, {4, 2, 0}, {8, 8, 8}, {2, 5, 1}};
+  const std::size_t n = counts[(v + j) % 6][0], m = counts[(v + j) % 6][1], f = counts[(v + j) % 6][2];
+  const int u = v + 7 * j;  // the values of element j differ from those of its neighbours
+  constellation::AdcsTelemetry a;
+  a.sat_id(text(std::size_t(v * 5 + 2) % 33, v));
+  a.step(42ULL + static_cast<unsigned long long>(v + j));
+  a.t_s(value(u, 0));
+  for (int k = 0; k < 3; ++k) a.attitude_error_rad()[k] = value(u, 1 + k);
+  for (int k = 0; k < 3; ++k) a.rate_error_rad_s()[k] = value(u, 4 + k);
+  for (std::size_t k = 0; k < m; ++k) a.wheel_speed_rad_s().push_back(value(u, 40 + int(k)));
+  for (std::size_t k = 0; k < n; ++k) a.wheel_momentum_Nms().push_back(value(u, 7 + int(k)));
+  for (std::size_t k = 0; k < f; ++k) a.wheel_command_Nm().push_back(value(u, 50 + int(k)));
+  for (std::size_t k = 0; k < m; ++k) a.wheel_torque_Nm().push_back(value(u, 15 + int(k)));
+  for (std::size_t k = 0; k < f; ++k) a.friction_estimate_Nm().push_back(value(u, 23 + int(k)));
+  for (int k = 0; k < 3; ++k) a.cluster_momentum_body_Nms()[k] = value(u, 60 + k);
+  for (int k = 0; k < 3; ++k) a.required_torque_body_Nm()[k] = value(u, 63 + k);
+  for (int k = 0; k < 3; ++k) a.dipole_Am2()[k] = value(u, 31 + k);
+  a.mode(text(std::size_t(u * 7) % 33, u + 5));
+  a.guidance_phase(text(std::size_t(u * 3) % 33, u + 9));
+  for (std::size_t k = 0; k < n; ++k) a.active_wheels().push_back(static_cast<std::uint16_t>(k + 1));
+  for (std::size_t k = 0; k < f; ++k) a.detected_wheels().push_back(static_cast<std::uint16_t>(8 - k));
+  a.unloading((u % 2) == 1);
+  return a;
+}
+
+void expect_telemetry(Expected& e, const std::string& p, const constellation::AdcsTelemetry& a) {
+  e.s(p + "sat_id", a.sat_id().to_string(), p.empty())
+      .u(p + "step", IdlKind::kUInt64, a.step())
+      .d(p + "t_s", a.t_s())
+      .dv(p + "attitude_error_rad", a.attitude_error_rad())
+      .dv(p + "rate_error_rad_s", a.rate_error_rad_s())
+      .dv(p + "wheel_speed_rad_s", a.wheel_speed_rad_s())
+      .dv(p + "wheel_momentum_Nms", a.wheel_momentum_Nms())
+      .dv(p + "wheel_command_Nm", a.wheel_command_Nm())
+      .dv(p + "wheel_torque_Nm", a.wheel_torque_Nm())
+      .dv(p + "friction_estimate_Nm", a.friction_estimate_Nm())
+      .dv(p + "cluster_momentum_body_Nms", a.cluster_momentum_body_Nms())
+      .dv(p + "required_torque_body_Nm", a.required_torque_body_Nm())
+      .dv(p + "dipole_Am2", a.dipole_Am2())
+      .s(p + "mode", a.mode().to_string())
+      .s(p + "guidance_phase", a.guidance_phase().to_string());
+  for (std::size_t k = 0; k < a.active_wheels().size(); ++k)
+    e.u(p + "active_wheels[" + std::to_string(k) + "]", IdlKind::kUInt16, a.active_wheels()[k]);
+  for (std::size_t k = 0; k < a.detected_wheels().size(); ++k)
+    e.u(p + "detected_wheels[" + std::to_string(k) + "]", IdlKind::kUInt16, a.detected_wheels()[k]);
+  e.u(p + "unloading", IdlKind::kBool, a.unloading() ? 1 : 0);
+}
+
+TEST(CdrDecoder, AdcsTelemetryWithDoubleSequences) {
   for (int v = 0; v < kVariants; ++v) {
     SCOPED_TRACE(v);
-    const std::size_t n = counts[v][0], m = counts[v][1], f = counts[v][2];
-    constellation::AdcsTelemetry a;
-    a.sat_id(text(std::size_t(v * 5 + 2) % 33, v));
-    a.step(42ULL + v);
-    a.t_s(value(v, 0));
-    for (int k = 0; k < 3; ++k) a.attitude_error_rad()[k] = value(v, 1 + k);
-    for (int k = 0; k < 3; ++k) a.rate_error_rad_s()[k] = value(v, 4 + k);
-    for (std::size_t k = 0; k < m; ++k) a.wheel_speed_rad_s().push_back(value(v, 40 + int(k)));
-    for (std::size_t k = 0; k < n; ++k) a.wheel_momentum_Nms().push_back(value(v, 7 + int(k)));
-    for (std::size_t k = 0; k < f; ++k) a.wheel_command_Nm().push_back(value(v, 50 + int(k)));
-    for (std::size_t k = 0; k < m; ++k) a.wheel_torque_Nm().push_back(value(v, 15 + int(k)));
-    for (std::size_t k = 0; k < f; ++k) a.friction_estimate_Nm().push_back(value(v, 23 + int(k)));
-    for (int k = 0; k < 3; ++k) a.cluster_momentum_body_Nms()[k] = value(v, 60 + k);
-    for (int k = 0; k < 3; ++k) a.required_torque_body_Nm()[k] = value(v, 63 + k);
-    for (int k = 0; k < 3; ++k) a.dipole_Am2()[k] = value(v, 31 + k);
-    a.mode(text(std::size_t(v * 7) % 33, v + 5));
-    a.guidance_phase(text(std::size_t(v * 3) % 33, v + 9));
-    for (std::size_t k = 0; k < n; ++k) a.active_wheels().push_back(static_cast<std::uint16_t>(k + 1));
-    for (std::size_t k = 0; k < f; ++k) a.detected_wheels().push_back(static_cast<std::uint16_t>(8 - k));
-    a.unloading(v % 2 == 1);
+    constellation::AdcsTelemetry a = adcs_telemetry(v, 0);
     Expected e;
-    e.s("sat_id", a.sat_id().to_string(), true)
-        .u("step", IdlKind::kUInt64, a.step())
-        .d("t_s", a.t_s())
-        .dv("attitude_error_rad", a.attitude_error_rad())
-        .dv("rate_error_rad_s", a.rate_error_rad_s())
-        .dv("wheel_speed_rad_s", a.wheel_speed_rad_s())
-        .dv("wheel_momentum_Nms", a.wheel_momentum_Nms())
-        .dv("wheel_command_Nm", a.wheel_command_Nm())
-        .dv("wheel_torque_Nm", a.wheel_torque_Nm())
-        .dv("friction_estimate_Nm", a.friction_estimate_Nm())
-        .dv("cluster_momentum_body_Nms", a.cluster_momentum_body_Nms())
-        .dv("required_torque_body_Nm", a.required_torque_body_Nm())
-        .dv("dipole_Am2", a.dipole_Am2())
-        .s("mode", a.mode().to_string())
-        .s("guidance_phase", a.guidance_phase().to_string());
-    for (std::size_t k = 0; k < a.active_wheels().size(); ++k)
-      e.u("active_wheels[" + std::to_string(k) + "]", IdlKind::kUInt16, a.active_wheels()[k]);
-    for (std::size_t k = 0; k < a.detected_wheels().size(); ++k)
-      e.u("detected_wheels[" + std::to_string(k) + "]", IdlKind::kUInt16, a.detected_wheels()[k]);
-    e.u("unloading", IdlKind::kBool, a.unloading() ? 1 : 0);
+    expect_telemetry(e, "", a);
     check<constellation::AdcsTelemetryPubSubType>("AdcsTelemetry.idl", "constellation::AdcsTelemetry", a, e);
+  }
+}
+
+TEST(CdrDecoder, AdcsTelemetryWindowWithSequenceOfTelemetry) {
+  const int counts[] = {0, 1, 2, 3, 10, 50};
+  for (int v = 0; v < kVariants; ++v) {
+    SCOPED_TRACE(v);
+    constellation::AdcsTelemetryWindow w;
+    w.sat_id(text(std::size_t(v * 5 + 2) % 33, v));
+    w.step(42ULL + static_cast<unsigned long long>(v));
+    for (int j = 0; j < counts[v % 6]; ++j) w.samples().push_back(adcs_telemetry(v, j));
+    Expected e;
+    e.s("sat_id", w.sat_id().to_string(), true).u("step", IdlKind::kUInt64, w.step());
+    for (std::size_t j = 0; j < w.samples().size(); ++j)
+      expect_telemetry(e, "samples[" + std::to_string(j) + "].", w.samples()[j]);
+    check<constellation::AdcsTelemetryWindowPubSubType>("AdcsTelemetry.idl",
+                                                        "constellation::AdcsTelemetryWindow", w, e);
   }
 }
 
@@ -678,20 +707,15 @@ TEST(CdrDecoder, FailureRequestAndDecision) {
 // Runs after the per-type tests (gtest keeps the order of a file): a new IDL struct needs a decode test.
 // The types the tests above decode (ctest runs every test in its own process, so the list is explicit; a
 // new IDL struct fails here until it gets its decode test and its name is added).
-const std::set<std::string> kTypesWithDecodeTests = {"constellation::SatelliteState",
-                                                     "constellation::RunControl",
-                                                     "constellation::FailureCommand",
-                                                     "constellation::ProcessStatus",
-                                                     "constellation::AdcsTelemetry",
-                                                     "constellation::RelativeState",
-                                                     "constellation::Event",
-                                                     "constellation::EnvironmentModel",
-                                                     "constellation::EnvironmentSample",
-                                                     "constellation::EnvironmentSampleWindow",
-                                                     "constellation::AttitudeCommand",
-                                                     "constellation::FailureRequest",
-                                                     "constellation::FailureDecision",
-                                                     "constellation::FormationTelemetry"};
+const std::set<std::string> kTypesWithDecodeTests = {
+    "constellation::SatelliteState",          "constellation::RunControl",
+    "constellation::FailureCommand",          "constellation::ProcessStatus",
+    "constellation::AdcsTelemetry",           "constellation::AdcsTelemetryWindow",
+    "constellation::RelativeState",           "constellation::Event",
+    "constellation::EnvironmentModel",        "constellation::EnvironmentSample",
+    "constellation::EnvironmentSampleWindow", "constellation::AttitudeCommand",
+    "constellation::FailureRequest",          "constellation::FailureDecision",
+    "constellation::FormationTelemetry"};
 
 TEST(CdrDecoder, EveryIdlStructHasADecodeTest) {
   for (const auto& name : tested_structs()) EXPECT_TRUE(kTypesWithDecodeTests.count(name)) << name;

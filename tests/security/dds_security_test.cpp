@@ -377,7 +377,7 @@ const std::map<std::string, std::string>& type_of_topic() {
       {dds::kAttitudeCommandTopic, "constellation::AttitudeCommand"},
       {dds::kFailureRequestTopic, "constellation::FailureRequest"},
       {dds::kFailureDecisionTopic, "constellation::FailureDecision"},
-      {dds::kAdcsTelemetryTopic, "constellation::AdcsTelemetry"},
+      {dds::kAdcsTelemetryTopic, "constellation::AdcsTelemetryWindow"},
       {dds::kFormationTelemetryTopic, "constellation::FormationTelemetry"},
   };
   return m;
