@@ -81,6 +81,7 @@ class RecorderService {
     so.chunk_max_wall_s = sc.recording.chunk_max_wall_s;
     for (const auto& s : sc.satellites) so.satellites.push_back(s.id);
     so.state_topic = dds::kSatelliteStateTopic;
+    so.last_step = sc.steps();
     so.notify_every_steps = static_cast<std::uint64_t>(dds::recorder_lead_steps(sc.satellites.size()) / 4);
     // The environment's requests and its windows of samples: one per window (run.environment_window_steps).
     for (const char* t : {dds::kEnvironmentRequestTopic, dds::kEnvironmentSampleTopic})

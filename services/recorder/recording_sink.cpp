@@ -125,7 +125,9 @@ bool RecordingSink::add_sample(int channel, const std::vector<std::uint8_t>& byt
   if (instance.empty()) return false;
   track(c, instance, step);
   const std::int64_t held = held_locked();
-  if (held >= notified_step_ + static_cast<std::int64_t>(o_.notify_every_steps)) {
+  const bool at_end =
+      o_.last_step != UINT64_MAX && held >= static_cast<std::int64_t>(o_.last_step) && notified_step_ < held;
+  if (at_end || held >= notified_step_ + static_cast<std::int64_t>(o_.notify_every_steps)) {
     notified_step_ = held;
     return true;
   }

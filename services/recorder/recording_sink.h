@@ -31,6 +31,9 @@ struct RecordingSinkOptions {
   std::vector<std::string> satellites;    // whose state steps are tracked
   std::string state_topic;                // the topic of satellite states
   std::uint64_t notify_every_steps = 50;  // add_sample says so each time the held step advanced this much
+  // The run's last step: add_sample says so at once when the held step reaches it (the supervisor ends the
+  // run on that confirmation; waiting for the recorder's next poll cost every run up to 250 ms).
+  std::uint64_t last_step = UINT64_MAX;
   // Stepped topics published every N steps, not every step (the formation's, at its controller period):
   // their gap check expects steps 0, N, 2N, ...
   std::map<std::string, std::uint64_t> stride_steps;
