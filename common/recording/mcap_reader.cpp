@@ -219,6 +219,74 @@ void McapReader::read_chunk(const std::uint8_t* content, std::uint64_t size, std
   }
 }
 
+namespace {
+McapStatistics statistics_of(const mcap::StatisticsRecord& s) {
+  McapStatistics out;
+  out.message_count = s.message_count;
+  out.schema_count = s.schema_count;
+  out.channel_count = s.channel_count;
+  out.attachment_count = s.attachment_count;
+  out.metadata_count = s.metadata_count;
+  out.chunk_count = s.chunk_count;
+  out.message_start_time = s.message_start_time;
+  out.message_end_time = s.message_end_time;
+  out.channel_message_counts = s.channel_message_counts;
+  return out;
+}
+}  // namespace
+
+std::optional<McapReadReport> McapReader::read_summary() {
+  schemas_.clear();
+  channels_.clear();
+  metadata_.clear();
+  const std::size_t footer_record = mcap::kRecordHeaderSize + mcap::kFooterContentSize;
+  if (size_ < 2 * mcap::kMagicSize + footer_record) return std::nullopt;
+  if (std::memcmp(data_ + size_ - mcap::kMagicSize, mcap::kMagic, mcap::kMagicSize) != 0) return std::nullopt;
+  const std::uint64_t footer_at = size_ - mcap::kMagicSize - footer_record;
+  if (data_[footer_at] != static_cast<std::uint8_t>(Op::kFooter) ||
+      le64(data_ + footer_at + 1) != mcap::kFooterContentSize)
+    return std::nullopt;
+  mcap::Decoder fd(data_ + footer_at + mcap::kRecordHeaderSize, mcap::kFooterContentSize,
+                   static_cast<std::uint8_t>(Op::kFooter), footer_at);
+  const mcap::FooterRecord f = mcap::decode_footer(fd);
+  if (f.summary_start < mcap::kMagicSize || f.summary_start >= footer_at) return std::nullopt;
+  if (f.summary_crc != 0) {
+    const std::uint64_t end = footer_at + mcap::kRecordHeaderSize + 8 + 8;  // through summary_offset_start
+    const std::uint32_t crc = crc32_of(data_ + f.summary_start, end - f.summary_start);
+    if (crc != f.summary_crc)
+      throw McapFormatError("MCAP: Footer record at offset " + std::to_string(footer_at) + ": summary_crc " +
+                            hex32(f.summary_crc) + " does not match the summary's CRC-32 " + hex32(crc));
+  }
+  McapReadReport report;
+  for (std::uint64_t pos = f.summary_start; pos < footer_at;) {
+    if (footer_at - pos < mcap::kRecordHeaderSize) return std::nullopt;
+    const std::uint8_t op = data_[pos];
+    const std::uint64_t len = le64(data_ + pos + 1);
+    if (len > footer_at - pos - mcap::kRecordHeaderSize) return std::nullopt;
+    mcap::Decoder d(data_ + pos + mcap::kRecordHeaderSize, len, op, pos);
+    switch (static_cast<Op>(op)) {
+      case Op::kSchema:
+        add_schema(mcap::decode_schema(d));
+        break;
+      case Op::kChannel:
+        add_channel(mcap::decode_channel(d), pos);
+        break;
+      case Op::kStatistics:
+        report.statistics = statistics_of(mcap::decode_statistics(d));
+        break;
+      default:
+        break;  // indexes, summary offsets, unknown records
+    }
+    pos += mcap::kRecordHeaderSize + len;
+  }
+  if (!report.statistics) return std::nullopt;
+  report.has_data_end = report.has_summary = report.has_footer = true;
+  report.valid_bytes = size_;
+  report.messages = report.statistics->message_count;
+  report.chunks = report.statistics->chunk_count;
+  return report;
+}
+
 McapReadReport McapReader::read(const std::function<void(const McapMessageView&)>& on_message) {
   McapReadReport report;
   schemas_.clear();
@@ -293,21 +361,9 @@ McapReadReport McapReader::read(const std::function<void(const McapMessageView&)
         metadata_.push_back(McapMetadata{std::move(m.name), std::move(m.metadata)});
         break;
       }
-      case Op::kStatistics: {
-        const mcap::StatisticsRecord s = mcap::decode_statistics(d);
-        McapStatistics out;
-        out.message_count = s.message_count;
-        out.schema_count = s.schema_count;
-        out.channel_count = s.channel_count;
-        out.attachment_count = s.attachment_count;
-        out.metadata_count = s.metadata_count;
-        out.chunk_count = s.chunk_count;
-        out.message_start_time = s.message_start_time;
-        out.message_end_time = s.message_end_time;
-        out.channel_message_counts = s.channel_message_counts;
-        report.statistics = std::move(out);
+      case Op::kStatistics:
+        report.statistics = statistics_of(mcap::decode_statistics(d));
         break;
-      }
       case Op::kDataEnd: {
         data_only();
         const mcap::DataEndRecord de = mcap::decode_data_end(d);

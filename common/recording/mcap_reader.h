@@ -76,6 +76,12 @@ class McapReader {
   // McapFormatError on corruption, naming the offset.
   McapReadReport read(const std::function<void(const McapMessageView&)>& on_message);
 
+  // Reads only the summary section of a closed file (located by its Footer; summary_crc checked): schemas,
+  // channels and the Statistics record, message and chunk counts from the latter — O(summary), not O(file).
+  // nullopt when the file has no such summary (not closed, or written without Statistics): read() it then.
+  // Says nothing of the data section's integrity (read() checks every CRC).
+  std::optional<McapReadReport> read_summary();
+
   const std::map<std::uint16_t, McapSchema>& schemas() const { return schemas_; }
   const std::map<std::uint16_t, McapChannel>& channels() const { return channels_; }
   const std::vector<McapMetadata>& metadata() const { return metadata_; }

@@ -436,6 +436,33 @@ TEST_P(McapLayout, StatisticsMatchWhatWasWritten) {
   EXPECT_EQ(st.message_end_time, hi);
 }
 
+// The summary-only read gives what the full read gives (schemas, channels, statistics, counts), for a closed
+// file; a file cut anywhere before its end has no summary to read (nullopt: the caller reads it through).
+TEST_P(McapLayout, SummaryReadEqualsTheFullRead) {
+  TempDir tmp;
+  const std::string path = tmp.file("s.mcap"), cut_path = tmp.file("cut.mcap");
+  const Sample s = write_sample(path, GetParam(), 256);
+  const ReadResult full = read_mcap(path);
+  McapReader reader(path);
+  const std::optional<McapReadReport> r = reader.read_summary();
+  ASSERT_TRUE(r.has_value());
+  ASSERT_TRUE(r->statistics.has_value());
+  EXPECT_EQ(r->statistics->channel_message_counts, s.counts);
+  EXPECT_EQ(r->statistics->message_count, full.report.statistics->message_count);
+  EXPECT_EQ(r->messages, full.report.messages);
+  EXPECT_EQ(r->chunks, full.report.chunks);
+  EXPECT_TRUE(r->has_summary && r->has_footer && !r->truncated);
+  EXPECT_EQ(reader.channels().size(), s.channels.size());
+  EXPECT_EQ(reader.schemas().size(), s.schemas.size());
+  for (const auto& [id, ch] : reader.channels()) EXPECT_EQ(ch.topic, full.channels.at(id).topic) << id;
+  const Bytes b = read_bytes(path);
+  for (std::size_t cut : {b.size() - 1, b.size() - 8, b.size() / 2, std::size_t{100}}) {
+    write_bytes(cut_path, b, cut);
+    McapReader cut_reader(cut_path);
+    EXPECT_FALSE(cut_reader.read_summary().has_value()) << "cut at " << cut;
+  }
+}
+
 // Parses the raw bytes (independently of McapReader) and checks every offset, length and CRC of the summary.
 TEST_P(McapLayout, FooterSummaryOffsetsIndexesAndCrcs) {
   TempDir tmp;
