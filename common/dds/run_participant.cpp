@@ -2,6 +2,7 @@
 // topics.
 #include "dds/run_participant.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -77,6 +78,11 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& opts) {
   factory->get_default_participant_qos(q);
   q.name(opts.name.c_str());
   if (opts.participant_id >= 0) q.wire_protocol().participant_id = opts.participant_id;
+  // A participant without an explicit id takes the first free one: Fast DDS tries the next ports up to
+  // mutation_tries times (100 by default), so the 101st participant of a host would get no port at all. The
+  // run's size sets the number of tries (docs/toolchain.md §9).
+  q.wire_protocol().builtin.mutation_tries =
+      std::max(100u, static_cast<std::uint32_t>(opts.expected_participants + kInitialPeersMargin));
   auto& disc = q.wire_protocol().builtin.discovery_config;
   disc.leaseDuration = seconds(opts.lease_duration_s);
   disc.leaseDuration_announcementperiod = seconds(opts.lease_duration_s / 5.0);

@@ -9,6 +9,7 @@
 
 #include "dds/network_interface.h"
 #include "dds/run_participant.h"
+#include "dds/service_timing.h"
 
 namespace cs::dds {
 namespace {
@@ -102,6 +103,18 @@ TEST(TransportProfiles, DiscoveryServerNeedsAnAddress) {
   EXPECT_THROW(parse_ipv4_endpoint("10.0.0.300:1"), std::runtime_error);
   EXPECT_EQ(ipv4_of_interface(""), "127.0.0.1");
   EXPECT_EQ(ipv4_of_interface("127.0.0.1"), "127.0.0.1");
+}
+
+// Fast DDS gives a participant without an explicit id the first free port after at most mutation_tries
+// attempts (100 by default): a run of more participants than that on one host must try further.
+TEST(TransportProfiles, FreePortSearchCoversTheRun) {
+  for (Transport t : {Transport::kShm, Transport::kLocal, Transport::kUdpLocalhost}) {
+    ParticipantOptions o = options(t);
+    o.expected_participants = 16;
+    EXPECT_EQ(participant_qos(o).wire_protocol().builtin.mutation_tries, 100u);
+    o.expected_participants = 264;  // 256 satellites and the services
+    EXPECT_GE(participant_qos(o).wire_protocol().builtin.mutation_tries, 264u + kInitialPeersMargin);
+  }
 }
 
 }  // namespace
