@@ -202,19 +202,9 @@ void McapReader::read_chunk(const std::uint8_t* content, std::uint64_t size, std
       throw McapFormatError(at + record_desc(op, p) + " (records offset) has impossible length " +
                             std::to_string(len));
     mcap::Decoder inner(records + p + mcap::kRecordHeaderSize, len, op, p, where.c_str());
-    switch (static_cast<Op>(op)) {
-      case Op::kSchema:
-        add_schema(mcap::decode_schema(inner));
-        break;
-      case Op::kChannel:
-        add_channel(mcap::decode_channel(inner), record_offset);
-        break;
-      case Op::kMessage:
-        deliver(mcap::decode_message(inner), p, where.c_str(), on_message, report);
-        break;
-      default:
-        break;  // not allowed inside chunks by the spec; skipped like unknown records
-    }
+    if (!add_definition(op, inner, record_offset) && op == static_cast<std::uint8_t>(Op::kMessage))
+      deliver(mcap::decode_message(inner), p, where.c_str(), on_message, report);
+    // Other records are not allowed inside chunks by the spec; skipped like unknown records.
     p += mcap::kRecordHeaderSize + len;
   }
 }
@@ -234,6 +224,18 @@ McapStatistics statistics_of(const mcap::StatisticsRecord& s) {
   return out;
 }
 }  // namespace
+
+bool McapReader::add_definition(std::uint8_t op, mcap::Decoder& d, std::uint64_t record_offset) {
+  if (op == static_cast<std::uint8_t>(Op::kSchema)) {
+    add_schema(mcap::decode_schema(d));
+    return true;
+  }
+  if (op == static_cast<std::uint8_t>(Op::kChannel)) {
+    add_channel(mcap::decode_channel(d), record_offset);
+    return true;
+  }
+  return false;
+}
 
 std::optional<McapReadReport> McapReader::read_summary() {
   schemas_.clear();
@@ -264,19 +266,9 @@ std::optional<McapReadReport> McapReader::read_summary() {
     const std::uint64_t len = le64(data_ + pos + 1);
     if (len > footer_at - pos - mcap::kRecordHeaderSize) return std::nullopt;
     mcap::Decoder d(data_ + pos + mcap::kRecordHeaderSize, len, op, pos);
-    switch (static_cast<Op>(op)) {
-      case Op::kSchema:
-        add_schema(mcap::decode_schema(d));
-        break;
-      case Op::kChannel:
-        add_channel(mcap::decode_channel(d), pos);
-        break;
-      case Op::kStatistics:
-        report.statistics = statistics_of(mcap::decode_statistics(d));
-        break;
-      default:
-        break;  // indexes, summary offsets, unknown records
-    }
+    if (!add_definition(op, d, pos) && op == static_cast<std::uint8_t>(Op::kStatistics))
+      report.statistics = statistics_of(mcap::decode_statistics(d));
+    // Indexes, summary offsets and unknown records are skipped.
     pos += mcap::kRecordHeaderSize + len;
   }
   if (!report.statistics) return std::nullopt;

@@ -92,6 +92,8 @@ class McapReader {
                   const std::function<void(const McapMessageView&)>& on_message, McapReadReport& report);
   void add_schema(const mcap::SchemaRecord& s);
   void add_channel(const mcap::ChannelRecord& c, std::uint64_t record_offset);
+  // A Schema or Channel record (in the data section, a chunk or the summary): true if op was one of them.
+  bool add_definition(std::uint8_t op, mcap::Decoder& d, std::uint64_t record_offset);
   void deliver(const mcap::MessageRecord& m, std::uint64_t record_offset, const char* where,
                const std::function<void(const McapMessageView&)>& on_message, McapReadReport& report);
 
