@@ -40,18 +40,15 @@ inline constexpr int kRecorderMaxLeadSteps = 200;
 inline constexpr int kRecorderMinLeadSteps = 8;
 // With a recorder, the supervisor grants windows of this many steps and opens the next one only while the
 // recorder holds a step at most this far behind: the recorder is never more than 2 leads behind, so what it
-// has not read (2 × lead × messages per step) fills at most a quarter of its port, and no stream writer ever
-// drops a sample the recorder has not acknowledged (2 × lead < kStreamDepth). A fixed 200 steps overflowed
-// the port at 64 satellites after 20–30 steps of backlog, and every overflow cost a repair round and a stall.
-// Half a port (a lead of 64 steps at 64 satellites) let the satellites run far ahead and then wait for the
-// recorder as long: a quarter (32) gave 64 satellites 223× with steps of p99 77 ms / max 124 ms instead of
-// 213× and 108 / 229 ms, 50 satellites 354× and 56 / 91 ms instead of 304× and 77 / 432 ms (docs/benchmark.md).
+// has not read (2 × lead × messages per step) fills at most half its port, and no stream writer ever drops a
+// sample the recorder has not acknowledged (2 × lead < kStreamDepth). A fixed 200 steps overflowed the port
+// at 64 satellites after 20–30 steps of backlog, and every overflow cost a repair round and a stall.
 // Likewise a satellite's messages the recorder has not read (2 × lead × messages per step) take at most 3/4
 // of the buffers of its segment (kSatellitePortQueueCapacity).
 inline int recorder_lead_steps(std::size_t satellites) {
   const auto n = static_cast<long>(std::max<std::size_t>(satellites, 1));
   const long by_port =
-      static_cast<long>(kRecorderPortQueueCapacity) / (2 * 4 * kRecorderMessagesPerSatelliteStep * n);
+      static_cast<long>(kRecorderPortQueueCapacity) / (2 * 2 * kRecorderMessagesPerSatelliteStep * n);
   const long by_sender =
       static_cast<long>(kSatellitePortQueueCapacity) * 3 / (4 * 2 * kRecorderMessagesPerSatelliteStep);
   return static_cast<int>(

@@ -16,17 +16,17 @@ TEST(QosProfiles, TheRecordersLeadFitsEveryBufferItCanFill) {
     // Two leads behind at most: every stream writer still holds what the recorder has not acknowledged.
     EXPECT_LT(2 * lead, kStreamDepth);
     if (lead > kRecorderMinLeadSteps) {
-      // What the recorder may have unread fills at most a quarter of its port ...
+      // What the recorder may have unread fills at most half its port ...
       EXPECT_LE(2 * lead * kRecorderMessagesPerSatelliteStep * static_cast<long>(n),
-                static_cast<long>(kRecorderPortQueueCapacity) / 4);
+                static_cast<long>(kRecorderPortQueueCapacity) / 2);
     }
     // ... and a satellite's unread messages take at most 3/4 of its segment's buffers (toolchain.md §10).
     EXPECT_LE(2 * lead * kRecorderMessagesPerSatelliteStep,
               static_cast<long>(kSatellitePortQueueCapacity) * 3 / 4);
   }
   EXPECT_EQ(recorder_lead_steps(2), 192);  // bounded by the satellites' buffers, not the recorder's port
-  EXPECT_EQ(recorder_lead_steps(64), 32);  // bounded by the recorder's port
-  EXPECT_EQ(recorder_lead_steps(256), 8);
+  EXPECT_EQ(recorder_lead_steps(64), 64);  // bounded by the recorder's port
+  EXPECT_EQ(recorder_lead_steps(256), 16);
 }
 
 TEST(QosProfiles, WindowWritersKeepAsManyStepsAsAStream) {
