@@ -17,8 +17,8 @@ namespace cs {
 RecordingSummary describe_recording(const std::string& path) {
   recording::McapReader reader(path);
   RecordingSummary s;
-  std::optional<recording::McapReadReport> summary = reader.read_summary();
-  if (summary && summary->statistics) {
+  const std::optional<recording::McapReadReport> summary = reader.read_summary();  // with its statistics
+  if (summary) {
     for (const auto& [id, n] : summary->statistics->channel_message_counts) {
       const auto ch = reader.channels().find(id);
       if (ch != reader.channels().end()) s.messages_per_topic[ch->second.topic] += n;

@@ -19,6 +19,7 @@
 #include "EnvironmentModelPubSubTypes.h"
 #include "EnvironmentSamplePubSubTypes.h"
 #include "SatelliteStatePubSubTypes.h"
+#include "dds/matched_count.h"
 #include "dds/message_conversions.h"
 #include "dds/qos_profiles.h"
 #include "dds/sample_checks.h"
@@ -298,8 +299,7 @@ class SatelliteService : public fdds::DataReaderListener {
       dds_.run_control_reader()->get_subscription_matched_status(rcm);
       // Read to reset its trigger too: a matched status left unread keeps the WaitSet awake, and the
       // start-up wait spun on it, taking the CPU the discovery of the other processes needed.
-      fdds::SubscriptionMatchedStatus mm;
-      model_reader_->get_subscription_matched_status(mm);
+      dds::matched_count(model_reader_);
       // The requests are read by the environment and, when recording, by the recorder; the states by the
       // recorder: each writer must see its readers before step 0 goes out. The streams are transient-local,
       // so a reader matched later would be sent the history, but only as deep as the writer keeps it
@@ -309,7 +309,7 @@ class SatelliteService : public fdds::DataReaderListener {
       const int recorders = sc_.recording.enabled ? 1 : 0;
       const int state_readers = recorders + formation_->extra_state_readers();
       const int request_readers = 1 + recorders;
-      const bool formation_matched = formation_->matched(recorders);  // read every time (see mm above)
+      const bool formation_matched = formation_->matched(recorders);  // read every time (as above)
       if (have_model_ && pm.current_count >= state_readers && rm.current_count >= request_readers &&
           sm.current_count >= 1 && rcm.current_count >= 1 && formation_matched) {
         // Matching is done: from now on only data and grants wake the loop.
